@@ -1,0 +1,168 @@
+//! `evoswim`: the command line of the contract (`../shared/CONTRACT.md`).
+//!
+//! One JSON object on stdout; progress on stderr; exit 0 on success, 2 on bad input
+//! with one `error:` line naming the file or flag and the field.
+mod args;
+
+use args::{Args, Fail};
+use sim_core::drag::{DragCoefficients, DragForm};
+use sim_core::files::read_text_file;
+use sim_core::genotype::Genotype;
+use sim_core::random::random_genotype;
+use sim_core::swim::{swim_with, SwimSettings, MAX_STEPS};
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: evoswim <random|drag|swim> [options]  (see README.md)";
+
+enum Failure {
+    /// Bad input: exit 2.
+    Input(String),
+    /// Our own failure (e.g. cannot write a file): exit 1.
+    Internal(String),
+}
+
+impl From<Fail> for Failure {
+    fn from(s: Fail) -> Self {
+        Failure::Input(s)
+    }
+}
+
+fn main() -> ExitCode {
+    let raw: Vec<String> = std::env::args().skip(1).collect();
+    match run(&raw) {
+        Ok(json) => {
+            let mut out = std::io::stdout().lock();
+            let _ = writeln!(out, "{json}");
+            ExitCode::SUCCESS
+        }
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Internal(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(raw: &[String]) -> Result<String, Failure> {
+    let Some((cmd, rest)) = raw.split_first() else {
+        return Err(Failure::Input(USAGE.into()));
+    };
+    match cmd.as_str() {
+        "random" => cmd_random(rest),
+        "drag" => cmd_drag(rest),
+        "swim" => cmd_swim(rest),
+        "-h" | "--help" | "help" => {
+            println!("{USAGE}");
+            std::process::exit(0)
+        }
+        other => Err(Failure::Input(format!("{other}: unknown command; {USAGE}"))),
+    }
+}
+
+/// Reads and validates a genome file; errors name the file, then the field.
+fn load_genome(path: &str) -> Result<Genotype, Failure> {
+    let text = read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    Genotype::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
+}
+
+fn write_file(path: &str, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text).map_err(|e| Failure::Internal(format!("{path}: cannot write: {e}")))
+}
+
+fn to_json(v: serde_json::Value) -> String {
+    serde_json::to_string_pretty(&v).expect("JSON values serialise")
+}
+
+fn cmd_random(raw: &[String]) -> Result<String, Failure> {
+    let a = Args::parse(raw, &["--seed", "--out"], &["--quiet"])?;
+    let seed = a.u64_or("--seed", 0)?;
+    if a.get("--seed").is_none() {
+        return Err(Failure::Input("--seed: required".into()));
+    }
+    let out = a.required("--out")?;
+    let mut g = random_genotype(seed);
+    g.provenance = Some(serde_json::json!({
+        "made_by": format!("evoswim random --seed {seed}"),
+        "seed": seed,
+    }));
+    let ph = sim_core::development::develop(&g);
+    write_file(out, &(g.to_json() + "\n"))?;
+    Ok(to_json(serde_json::json!({
+        "out": out,
+        "seed": seed,
+        "body_parts": ph.parts.len(),
+        "dofs": ph.dofs(),
+        "body_length": ph.body_length,
+    })))
+}
+
+fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
+    let a = Args::parse(
+        raw,
+        &["--radius", "--length", "--velocity", "--angular", "--density"],
+        &["--printed", "--quiet"],
+    )?;
+    let radius = args::parse_f32("--radius", a.required("--radius")?, 1e-6, 1e3)?;
+    let length = args::parse_f32("--length", a.required("--length")?, 0.0, 1e3)?;
+    let v = a.vec3("--velocity", [0.0; 3], -1e4, 1e4)?;
+    let w = a.vec3("--angular", [0.0; 3], -1e4, 1e4)?;
+    let density = a.f32_in("--density", sim_core::ranges::WATER_DENSITY, 1e-6, 1e5)?;
+    let form = if a.has("--printed") { DragForm::Printed } else { DragForm::Consistent };
+    let c = DragCoefficients::new(radius, length, density, form);
+    let (f, t) = c.raw(glam::Vec3::from(v), glam::Vec3::from(w));
+    Ok(to_json(serde_json::json!({
+        "force": f.to_array(),
+        "torque": t.to_array(),
+        "form": form,
+        "radius": radius,
+        "length": length,
+        "density": density,
+        "frame": "capsule local axes, z along the capsule",
+    })))
+}
+
+fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
+    let a = Args::parse(
+        raw,
+        &["--creature", "--steps", "--dt", "--trace", "--solver-iterations"],
+        &["--printed", "--quiet"],
+    )?;
+    let path = a.required("--creature")?;
+    let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
+    let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
+    let genotype = load_genome(path)?;
+    let mut settings = SwimSettings::new(steps, dt).map_err(|e| Failure::Input(e.to_string()))?;
+    if a.has("--printed") {
+        settings.world.drag_form = DragForm::Printed;
+    }
+    settings.world.solver_iterations = a.u32_in("--solver-iterations", settings.world.solver_iterations as u32, 1, 64)? as usize;
+
+    let mut trace = a.get("--trace").map(|p| (p.to_string(), String::from("step,time,com_x,com_y,com_z,vel_x,vel_y,vel_z,fitness\n")));
+    let report = swim_with(&genotype, &settings, |s| {
+        if let Some((_, buf)) = trace.as_mut() {
+            let c = s.com();
+            let v = s.com_velocity();
+            buf.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{}\n",
+                s.steps_done(),
+                s.time(),
+                c.x,
+                c.y,
+                c.z,
+                v.x,
+                v.y,
+                v.z,
+                s.fitness()
+            ));
+        }
+    });
+    if let Some((p, buf)) = trace {
+        write_file(&p, &buf)?;
+    }
+    Ok(report.to_json())
+}

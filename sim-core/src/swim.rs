@@ -1,0 +1,127 @@
+//! A straight-swimming run with the brain off, and its report: `evoswim swim`.
+//!
+//! The report is serialised here, once, so that the native CLI and the wasm build
+//! print the same JSON, bit for bit.
+use crate::drag::DragForm;
+use crate::error::InputError;
+use crate::genotype::Genotype;
+use crate::world::{check_dt, Swimmer, WorldSettings};
+use serde::Serialize;
+
+/// The longest run we accept, in steps.
+pub const MAX_STEPS: u32 = 1_000_000;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SwimSettings {
+    pub steps: u32,
+    pub world: WorldSettings,
+}
+
+impl SwimSettings {
+    pub fn new(steps: u32, dt: f32) -> Result<Self, InputError> {
+        check_steps(steps)?;
+        check_dt(dt)?;
+        Ok(SwimSettings {
+            steps,
+            world: WorldSettings {
+                dt,
+                ..Default::default()
+            },
+        })
+    }
+}
+
+pub fn check_steps(steps: u32) -> Result<(), InputError> {
+    if steps == 0 || steps > MAX_STEPS {
+        return Err(InputError::new(
+            "steps",
+            format!("{steps} is out of range [1, {MAX_STEPS}]"),
+        ));
+    }
+    Ok(())
+}
+
+/// The contract's `swim` fields, plus a few more.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SwimReport {
+    /// Straight-line distance of the centre of mass, start to end (m).
+    pub distance: f64,
+    /// Equation 10.
+    pub fitness: f64,
+    /// Mean centre of mass speed (m/s).
+    pub mean_speed: f64,
+    /// Distance over simulated time (m/s).
+    pub net_speed: f64,
+    /// The developed body's longest extent (m).
+    pub body_length: f32,
+    /// Net speed in body lengths per second.
+    pub body_lengths_per_second: f64,
+    pub body_parts: usize,
+    pub dofs: usize,
+    pub blew_up: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blow_up_reason: Option<String>,
+    /// Steps simulated (fewer than asked if it blew up).
+    pub steps: u32,
+    pub dt: f32,
+    pub time: f64,
+    pub drag: DragForm,
+    pub solver_iterations: usize,
+    pub central_body: usize,
+    pub final_com: [f32; 3],
+}
+
+impl SwimReport {
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a report always serialises")
+    }
+}
+
+/// Runs `settings.steps` steps, calling `each` after every good step.
+pub fn swim_with(
+    genotype: &Genotype,
+    settings: &SwimSettings,
+    mut each: impl FnMut(&Swimmer),
+) -> SwimReport {
+    let mut s = Swimmer::new(genotype, &settings.world);
+    for _ in 0..settings.steps {
+        if s.step().is_err() {
+            break;
+        }
+        each(&s);
+    }
+    report(&s)
+}
+
+pub fn swim(genotype: &Genotype, settings: &SwimSettings) -> SwimReport {
+    swim_with(genotype, settings, |_| {})
+}
+
+/// The report of a swimmer's run so far.
+pub fn report(s: &Swimmer) -> SwimReport {
+    let f = s.straight_fitness();
+    let com = s.com();
+    let ph = s.phenotype();
+    let time = s.steps_done() as f64 * s.settings().dt as f64;
+    let distance = f.distance(com);
+    let net_speed = if time > 0.0 { distance / time } else { 0.0 };
+    SwimReport {
+        distance,
+        fitness: f.value(com),
+        mean_speed: f.mean_speed(),
+        net_speed,
+        body_length: ph.body_length,
+        body_lengths_per_second: net_speed / ph.body_length as f64,
+        body_parts: ph.parts.len(),
+        dofs: ph.dofs(),
+        blew_up: s.blew_up(),
+        blow_up_reason: s.blow_up().map(|b| b.reason.clone()),
+        steps: s.steps_done(),
+        dt: s.settings().dt,
+        time,
+        drag: s.settings().drag_form,
+        solver_iterations: s.settings().solver_iterations,
+        central_body: ph.central,
+        final_com: com.to_array(),
+    }
+}
