@@ -34,23 +34,29 @@ pub const VIRTUAL_LINK_MASS: f32 = 0.01;
 pub struct WorldSettings {
     /// Fixed time step (s); the paper's is 0.05.
     pub dt: f32,
-    /// rapier's solver iterations; the motion depends on it, so it is fixed per run.
+    /// rapier's solver iterations. In rapier each one is a substep of `dt`, so the
+    /// motion depends on it and it is fixed for a run. The default, 1, is one
+    /// first-order semi-implicit step per `dt`, as ODE takes in the paper; the motors
+    /// and drag are implicit or step-limited, so it stays stable at dt 0.05.
     pub solver_iterations: usize,
     pub drag_form: DragForm,
     /// Water on or off (off: a creature in vacuum, for tests of momentum).
     pub water: bool,
     /// Motors on or off (off: limp joints).
     pub motors: bool,
+    /// Joint limits as rapier constraints (the motors keep targets within them anyway).
+    pub joint_limits: bool,
 }
 
 impl Default for WorldSettings {
     fn default() -> Self {
         WorldSettings {
             dt: 0.05,
-            solver_iterations: 2,
+            solver_iterations: 1,
             drag_form: DragForm::Consistent,
             water: true,
             motors: true,
+            joint_limits: true,
         }
     }
 }
@@ -78,6 +84,13 @@ pub struct BlowUp {
     pub reason: String,
 }
 
+#[derive(Clone, Copy)]
+struct Momentum {
+    com: Vec3,
+    velocity: Vec3,
+    angular: Vec3,
+}
+
 struct Part {
     body: RigidBodyHandle,
     drag: DragCoefficients,
@@ -86,14 +99,17 @@ struct Part {
 }
 
 struct Motor {
-    joint: MultibodyJointHandle,
-    axis: JointAxis,
+    /// The multibody link whose joint this DOF is.
+    link: usize,
+    /// Index of the DOF's angle in rapier's 6-slot joint layout (3 + axis).
+    slot: usize,
     min: f32,
     max: f32,
     points: Vec<f32>,
     phase: f32,
     stiffness: f32,
-    damping: f32,
+    /// Largest spring extension: `max_torque / stiffness`.
+    reach: f32,
 }
 
 /// One creature swimming in its own world, stepped with a fixed time step.
@@ -112,9 +128,11 @@ pub struct Swimmer {
     soft_bodies: SoftBodySet,
     ccd: CCDSolver,
     parts: Vec<Part>,
-    /// Virtual links: body and mass.
-    links: Vec<(RigidBodyHandle, f32)>,
+    /// Virtual links: body, mass and principal inertia.
+    links: Vec<(RigidBodyHandle, f32, Vec3)>,
     motors: Vec<Motor>,
+    /// A joint of the creature's multibody (to reach it), if it has any joint.
+    multibody: Option<MultibodyJointHandle>,
     total_mass: f32,
     steps: u32,
     fitness: StraightFitness,
@@ -154,6 +172,8 @@ impl Swimmer {
         let mut parts = Vec::with_capacity(phenotype.parts.len());
         let mut links = Vec::new();
         let mut motors = Vec::new();
+        let mut joints = Vec::new();
+        let mut any_joint = None;
 
         for p in &phenotype.parts {
             let rb = RigidBodyBuilder::dynamic()
@@ -193,45 +213,56 @@ impl Swimmer {
                         .can_sleep(false)
                         .build();
                     let h = bodies.insert(rb);
-                    links.push((h, m));
+                    links.push((h, m, inertia));
                     (h, Pose::IDENTITY)
                 };
                 let (locked, axis) = hinge(dof.axis);
-                let mut data = GenericJointBuilder::new(locked)
+                let mut builder = GenericJointBuilder::new(locked)
                     .local_frame1(prev_frame)
-                    .local_frame2(next_frame)
-                    .limits(axis, [dof.min, dof.max])
-                    .build();
-                if settings.motors {
-                    data.set_motor_model(axis, MotorModel::ForceBased);
-                    let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
-                    data.set_motor_position(
-                        axis,
-                        target_angle(u, dof.min, dof.max),
-                        dof.gains.stiffness,
-                        dof.gains.damping,
-                    );
-                    data.set_motor_max_force(axis, dof.gains.max_torque);
+                    .local_frame2(next_frame);
+                if settings.joint_limits {
+                    builder = builder.limits(axis, [dof.min, dof.max]);
                 }
                 let handle = multibody_joints
-                    .insert(prev_body, next_body, data, true)
+                    .insert(prev_body, next_body, builder.build(), true)
                     .expect("a tree of new bodies always forms a valid multibody");
+                any_joint.get_or_insert(handle);
                 if settings.motors {
-                    motors.push(Motor {
-                        joint: handle,
-                        axis,
-                        min: dof.min,
-                        max: dof.max,
-                        points: dof.points.clone(),
-                        phase: dof.phase,
-                        stiffness: dof.gains.stiffness,
-                        damping: dof.gains.damping,
-                    });
+                    joints.push((handle, dof.clone()));
                 }
                 prev_body = next_body;
                 prev_frame = Pose::IDENTITY;
             }
             let _ = parent_part;
+        }
+
+        // The PD motors: an implicit joint spring (stiffness) and joint damping, both in
+        // the multibody's generalised dynamics, so they are exact for any stiffness and
+        // need no solver iterations. See `drive_motors` for the torque bound.
+        let multibody = any_joint;
+        if let Some((mb, _)) = any_joint.and_then(|h| multibody_joints.get_mut(h)) {
+            // rapier damps every angular DOF by 0.1 by default, the free root's too,
+            // which would be a torque from nowhere: only our motors damp.
+            mb.damping_mut().fill(0.0);
+        }
+        for (handle, dof) in joints {
+            let Some((mb, link)) = multibody_joints.get_mut(handle) else { continue };
+            let slot = 3 + dof.axis;
+            let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
+            let l = mb.link_mut(link).expect("link of a joint just inserted");
+            l.joint.set_spring(slot, dof.gains.stiffness, target_angle(u, dof.min, dof.max));
+            let index = l.assembly_id();
+            mb.damping_mut()[index] = dof.gains.damping;
+            motors.push(Motor {
+                link,
+                slot,
+                min: dof.min,
+                max: dof.max,
+                points: dof.points,
+                phase: dof.phase,
+                stiffness: dof.gains.stiffness,
+                reach: dof.gains.max_torque / dof.gains.stiffness,
+            });
         }
 
         let total_mass = phenotype.parts.iter().map(|p| p.mass).sum::<f32>()
@@ -253,6 +284,7 @@ impl Swimmer {
             parts,
             links,
             motors,
+            multibody,
             total_mass,
             steps: 0,
             fitness: StraightFitness::new(Vec3::ZERO),
@@ -268,8 +300,7 @@ impl Swimmer {
     fn measure_com(&self) -> (Vec3, Vec3) {
         let mut x = Vec3::ZERO;
         let mut v = Vec3::ZERO;
-        let bodies = self.parts.iter().map(|p| (p.body, p.mass)).chain(self.links.iter().copied());
-        for (h, m) in bodies {
+        for (h, m) in self.all_bodies() {
             let rb = &self.bodies[h];
             x += rb.translation() * m;
             v += rb.linvel() * m;
@@ -295,22 +326,33 @@ impl Swimmer {
     }
 
     /// Sets every motor's target from equation 1 at time `t`.
+    ///
+    /// A PD motor's torque is `k (target - q) - c q'`, at most `max_torque`: the spring's
+    /// rest position is the target, moved towards the current angle q until
+    /// `k |rest - q| <= max_torque`.
     fn drive_motors(&mut self, t: f32) {
         let d = self.phenotype.cycle_duration;
+        let Some(handle) = self.multibody else { return };
+        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else { return };
         for m in &self.motors {
             let u = control_signal(&m.points, d, m.phase, t);
             let target = target_angle(u, m.min, m.max);
-            if let Some((mb, link)) = self.multibody_joints.get_mut(m.joint) {
-                if let Some(l) = mb.link_mut(link) {
-                    l.joint.data.set_motor_position(m.axis, target, m.stiffness, m.damping);
-                }
+            if let Some(l) = mb.link_mut(m.link) {
+                let q = l.joint.coords()[m.slot];
+                let rest = q + (target - q).clamp(-m.reach, m.reach);
+                l.joint.set_spring(m.slot, m.stiffness, rest);
             }
         }
     }
 
     /// Applies equations 2 to 9 to every capsule, never reversing a velocity.
-    fn apply_drag(&mut self) {
+    /// Returns the sum of the forces and the sum of the torques about the centre of
+    /// mass (world axes).
+    fn apply_drag(&mut self) -> (Vec3, Vec3) {
         let dt = self.settings.dt;
+        let com = self.com;
+        let mut total = Vec3::ZERO;
+        let mut moment = Vec3::ZERO;
         for p in &self.parts {
             let rb = &mut self.bodies[p.body];
             rb.reset_forces(false);
@@ -323,10 +365,102 @@ impl Swimmer {
             let v = inv * rb.linvel();
             let w = inv * rb.angvel();
             let (f, t) = limited_drag(&p.drag, v, w, p.mass, p.inertia, dt);
-            rb.add_force(q * f, false);
-            rb.add_torque(q * t, false);
+            let f = q * f;
+            let t = q * t;
+            total += f;
+            moment += t + (rb.translation() - com).cross(f);
+            rb.add_force(f, false);
+            rb.add_torque(t, false);
+        }
+        (total, moment)
+    }
+
+    /// Angular momentum about the centre of mass `c`, and the composite inertia tensor
+    /// about it.
+    fn angular_momentum(&self, c: Vec3) -> (Vec3, glam::Mat3) {
+        let mut l = Vec3::ZERO;
+        let mut inertia = glam::Mat3::ZERO;
+        let mut add = |rb: &RigidBody, m: f32, local: Vec3| {
+            let r = rb.translation() - c;
+            let rot = glam::Mat3::from_quat(*rb.rotation());
+            let i_world = rot * glam::Mat3::from_diagonal(local) * rot.transpose();
+            l += i_world * rb.angvel() + m * r.cross(rb.linvel());
+            inertia += i_world
+                + m * (glam::Mat3::from_diagonal(Vec3::splat(r.length_squared()))
+                    - glam::Mat3::from_cols(r * r.x, r * r.y, r * r.z));
+        };
+        for p in &self.parts {
+            add(&self.bodies[p.body], p.mass, p.inertia);
+        }
+        for &(h, m, i) in &self.links {
+            add(&self.bodies[h], m, i);
+        }
+        (l, inertia)
+    }
+
+    /// Every body of the creature with its mass: parts, then virtual links.
+    fn all_bodies(&self) -> impl Iterator<Item = (RigidBodyHandle, f32)> + '_ {
+        self.parts.iter().map(|p| (p.body, p.mass)).chain(self.links.iter().map(|l| (l.0, l.1)))
+    }
+
+    /// Newton's and Euler's laws for the whole body, enforced:
+    /// `M dv_com = F dt` and `dL = T dt` (L the angular momentum about the centre of
+    /// mass, F and T the drag's total force and torque).
+    ///
+    /// Rapier integrates the multibody in reduced coordinates with a semi-implicit
+    /// Coriolis term, which conserves neither momentum: measured in vacuum, a flapping
+    /// 5-part chain drifted 10 m in 25 s and several random creatures spun up until
+    /// they blew up, so a GA would evolve creatures that swim on numerical error.
+    /// After each step the whole body gets the uniform velocity and displacement that
+    /// make the centre of mass move exactly as the external forces say (semi-implicit
+    /// Euler: `v+ = v + F dt / M`, `x+ = x + v+ dt`), and the rigid spin about the
+    /// centre of mass that restores the angular momentum. Joint motion is untouched.
+    fn conserve_momentum(&mut self, before: Momentum, force: Vec3, torque: Vec3) {
+        let Some(handle) = self.multibody else { return };
+        let dt = self.settings.dt;
+        let want_v = before.velocity + force * (dt / self.total_mass);
+        let want_x = before.com + want_v * dt;
+        let want_l = before.angular + torque * dt;
+        let (x, v) = self.measure_com();
+        let dv = want_v - v;
+        let dx = want_x - x;
+        let (l, inertia) = self.angular_momentum(want_x);
+        let dw = inertia.inverse() * (want_l - l);
+        if !(dv.is_finite() && dx.is_finite() && dw.is_finite()) {
+            return;
+        }
+        let root_offset = self.bodies[self.parts[0].body].translation() + dx - want_x;
+        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else { return };
+        {
+            let root_dv = dv + dw.cross(root_offset);
+            let mut gv = mb.generalized_velocity_mut();
+            for k in 0..3 {
+                gv[k] += root_dv[k];
+                gv[3 + k] += dw[k];
+            }
+        }
+        let mut disp = vec![0.0; mb.ndofs()];
+        disp[..3].copy_from_slice(&dx.to_array());
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(&self.bodies, false);
+        mb.update_rigid_bodies(&mut self.bodies, false);
+        let handles: Vec<_> = self.all_bodies().map(|b| b.0).collect();
+        for h in handles {
+            let rb = &mut self.bodies[h];
+            let r = rb.translation() - want_x;
+            let (lv, av) = (rb.linvel(), rb.angvel());
+            rb.set_linvel(lv + dv + dw.cross(r), false);
+            rb.set_angvel(av + dw, false);
         }
     }
+
+    /// The centre of mass, its velocity and the angular momentum about it.
+    fn momentum(&self) -> Momentum {
+        let (com, velocity) = self.measure_com();
+        let angular = self.angular_momentum(com).0;
+        Momentum { com, velocity, angular }
+    }
+
 
     /// One fixed step. Returns the blow-up once the run has blown up.
     pub fn step(&mut self) -> Result<(), BlowUp> {
@@ -335,7 +469,8 @@ impl Swimmer {
         }
         let t = self.time();
         self.drive_motors(t);
-        self.apply_drag();
+        let before = self.momentum();
+        let (force, torque) = self.apply_drag();
         self.pipeline.step(
             Vec3::ZERO,
             &self.params,
@@ -352,6 +487,7 @@ impl Swimmer {
             &(),
         );
         self.steps += 1;
+        self.conserve_momentum(before, force, torque);
         if let Some(reason) = self.check_blow_up() {
             let b = BlowUp {
                 step: self.steps,
@@ -368,7 +504,7 @@ impl Swimmer {
     }
 
     fn check_blow_up(&self) -> Option<String> {
-        let all = self.parts.iter().map(|p| p.body).chain(self.links.iter().map(|l| l.0));
+        let all = self.all_bodies().map(|b| b.0);
         for (i, h) in all.enumerate() {
             let rb = &self.bodies[h];
             let (x, v, w) = (rb.translation(), rb.linvel(), rb.angvel());
@@ -450,14 +586,32 @@ impl Swimmer {
         (rb.linvel(), rb.angvel())
     }
 
-    /// Sets the velocity of every part (and virtual link), for tests and pushes.
+
+    /// Sets the whole body moving rigidly: the root part with `linvel` and every part
+    /// turning with `angvel` about the root's centre. For tests and pushes.
     pub fn push(&mut self, linvel: Vec3, angvel: Vec3) {
-        let all: Vec<_> = self.parts.iter().map(|p| p.body).chain(self.links.iter().map(|l| l.0)).collect();
-        for h in all {
+        let root = self.parts[0].body;
+        let origin = self.bodies[root].translation();
+        if let Some(handle) = self.multibody {
+            if let Some((mb, _)) = self.multibody_joints.get_mut(handle) {
+                let mut gv = mb.generalized_velocity_mut();
+                gv.fill(0.0);
+                for k in 0..3 {
+                    gv[k] = linvel[k];
+                    gv[3 + k] = angvel[k];
+                }
+            }
+        }
+        let handles: Vec<_> = self.all_bodies().map(|b| b.0).collect();
+        for h in handles {
             let rb = &mut self.bodies[h];
-            rb.set_linvel(linvel, true);
+            let r = rb.translation() - origin;
+            rb.set_linvel(linvel + angvel.cross(r), true);
             rb.set_angvel(angvel, true);
         }
+        let (x, v) = self.measure_com();
+        self.com = x;
+        self.com_velocity = v;
     }
 
     /// Kinetic energy of all bodies (J), for tests of energy.
@@ -469,9 +623,10 @@ impl Swimmer {
             let w = q.inverse() * rb.angvel();
             e += 0.5 * p.mass * rb.linvel().length_squared() + 0.5 * (p.inertia * w * w).element_sum();
         }
-        for (h, m) in &self.links {
+        for (h, m, i) in &self.links {
             let rb = &self.bodies[*h];
-            e += 0.5 * m * rb.linvel().length_squared();
+            let w = rb.rotation().inverse() * rb.angvel();
+            e += 0.5 * m * rb.linvel().length_squared() + 0.5 * (*i * w * w).element_sum();
         }
         e
     }
