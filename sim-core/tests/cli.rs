@@ -1,0 +1,185 @@
+//! The `evoswim` command line as the contract fixes it: JSON on stdout, and for bad
+//! input exit code 2 with one `error:` line, never a panic or a hang.
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_evoswim")
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(bin()).args(args).output().expect("run evoswim")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("evoswim-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn write(name: &str, text: &str) -> String {
+    let p = tmp(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+fn assert_refused(out: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "one line expected: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    assert!(lines[0].contains(needle), "{err:?} should mention {needle:?}");
+    assert!(out.stdout.is_empty());
+}
+
+fn valid_genome() -> serde_json::Value {
+    let p = tmp("valid.json");
+    let out = run(&["random", "--seed", "5", "--out", p.to_str().unwrap()]);
+    assert!(out.status.success());
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+fn swim_genome(name: &str, g: &serde_json::Value) -> Output {
+    let p = write(name, &g.to_string());
+    run(&["swim", "--creature", &p, "--steps", "20"])
+}
+
+#[test]
+fn random_then_swim_prints_the_contract_fields() {
+    let p = tmp("r.json");
+    let out = run(&["random", "--seed", "42", "--out", p.to_str().unwrap()]);
+    assert!(out.status.success());
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in ["out", "body_parts", "dofs"] {
+        assert!(r.get(k).is_some(), "random lacks {k}");
+    }
+    let out = run(&["swim", "--creature", p.to_str().unwrap(), "--steps", "100"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in ["distance", "fitness", "mean_speed", "body_length", "body_parts", "dofs", "blew_up", "steps"] {
+        assert!(s.get(k).is_some(), "swim lacks {k}");
+    }
+    assert_eq!(s["steps"], 100);
+    assert_eq!(s["body_parts"], r["body_parts"]);
+    assert!(s["distance"].as_f64().unwrap().is_finite());
+    // Same seed, same creature.
+    let q = tmp("r2.json");
+    run(&["random", "--seed", "42", "--out", q.to_str().unwrap()]);
+    assert_eq!(std::fs::read(&p).unwrap(), std::fs::read(&q).unwrap());
+}
+
+#[test]
+fn swim_writes_a_trace() {
+    let g = write("t.json", &valid_genome().to_string());
+    let trace = tmp("trace.csv");
+    let out = run(&["swim", "--creature", &g, "--steps", "30", "--trace", trace.to_str().unwrap()]);
+    assert!(out.status.success());
+    let csv = std::fs::read_to_string(trace).unwrap();
+    assert_eq!(csv.lines().count(), 31);
+    assert!(csv.starts_with("step,time,com_x"));
+}
+
+#[test]
+fn drag_matches_equation_two() {
+    let out = run(&["drag", "--radius", "0.1", "--length", "0.5", "--velocity", "2,0,0", "--angular", "0,0,0"]);
+    assert!(out.status.success());
+    let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let fx = d["force"][0].as_f64().unwrap();
+    // rho (2 R L + pi R^2) v^2 = 1000 * 0.131416 * 4
+    assert!((fx + 525.66).abs() < 0.05, "{fx}");
+    let printed = run(&["drag", "--radius", "0.2", "--length", "0.6", "--angular", "1,0,0", "--printed"]);
+    let consistent = run(&["drag", "--radius", "0.2", "--length", "0.6", "--angular", "1,0,0"]);
+    let tp: serde_json::Value = serde_json::from_slice(&printed.stdout).unwrap();
+    let tc: serde_json::Value = serde_json::from_slice(&consistent.stdout).unwrap();
+    assert!((tp["torque"][0].as_f64().unwrap() + 20.235).abs() < 0.01);
+    assert!((tc["torque"][0].as_f64().unwrap() + 8.785).abs() < 0.01);
+}
+
+#[test]
+fn bad_genome_files_are_refused() {
+    let g = valid_genome();
+    let mut cases: Vec<(&str, serde_json::Value, &str)> = Vec::new();
+    let mut set = |name: &'static str, f: &dyn Fn(&mut serde_json::Value), needle: &'static str| {
+        let mut v = g.clone();
+        f(&mut v);
+        cases.push((name, v, needle));
+    };
+    set("format", &|v| v["format"] = "evoswim-path".into(), "format");
+    set("version", &|v| v["version"] = 2.into(), "version");
+    set("negative", &|v| v["nodes"][0]["radius"] = (-0.2).into(), "nodes[0].radius");
+    set("zero", &|v| v["nodes"][0]["length"] = 0.into(), "nodes[0].length");
+    set("absurd", &|v| v["nodes"][0]["length"] = 1e30.into(), "nodes[0].length");
+    set("missing node", &|v| v["edges"][0]["to"] = 99.into(), "edges[0].to");
+    set("root", &|v| v["root"] = 50.into(), "root");
+    set("recursion", &|v| v["nodes"][0]["recursion_limit"] = 1_000_000.into(), "nodes[0].recursion_limit");
+    set("dofs", &|v| v["nodes"][0]["dofs"] = serde_json::json!([]), "nodes[0].dofs");
+    set("points", &|v| v["nodes"][0]["dofs"][0]["controller"]["points"] = serde_json::json!([0.5]), "points");
+    set("point value", &|v| v["nodes"][0]["dofs"][0]["controller"]["points"][0] = 3.into(), "points[0]");
+    set("type", &|v| v["cycle_duration"] = "fast".into(), "cycle_duration");
+    set("unknown", &|v| v["nodes"][0]["lenght"] = 0.5.into(), "lenght");
+    set("duration", &|v| v["cycle_duration"] = 0.into(), "cycle_duration");
+    for (name, v, needle) in cases {
+        let out = swim_genome(&format!("bad-{}.json", name.replace(' ', "-")), &v);
+        assert_refused(&out, needle);
+    }
+}
+
+#[test]
+fn broken_files_are_refused() {
+    let huge_exponent = valid_genome().to_string().replacen("\"cycle_duration\":", "\"cycle_duration\":1e999,\"x\":", 1);
+    for (name, text, needle) in [
+        ("invalid.json", "{\"format\": \"evoswim-genome\", ", "invalid JSON"),
+        ("array.json", "[1, 2, 3]", "object"),
+        ("empty.json", "", "invalid JSON"),
+        ("inf.json", huge_exponent.as_str(), "invalid JSON"),
+        ("deep.json", &"[".repeat(100_000), "invalid JSON"),
+    ] {
+        let p = write(name, text);
+        assert_refused(&run(&["swim", "--creature", &p]), name);
+        assert_refused(&run(&["swim", "--creature", &p]), needle);
+    }
+    // Not UTF-8.
+    let p = tmp("binary.json");
+    std::fs::write(&p, [0xff, 0xfe, 0x00, 0x01]).unwrap();
+    assert_refused(&run(&["swim", "--creature", p.to_str().unwrap()]), "UTF-8");
+    // 100 MB (sparse): refused by its size, without reading it.
+    let p = tmp("huge.json");
+    let f = std::fs::File::create(&p).unwrap();
+    f.set_len(100 * 1024 * 1024).unwrap();
+    assert_refused(&run(&["swim", "--creature", p.to_str().unwrap()]), "limit");
+    let _ = std::fs::remove_file(&p);
+    // A device that never ends.
+    assert_refused(&run(&["swim", "--creature", "/dev/zero"]), "limit");
+    assert_refused(&run(&["swim", "--creature", "/no/such/file.json"]), "cannot open");
+    assert_refused(&run(&["swim", "--creature", "/tmp"]), "directory");
+}
+
+#[test]
+fn bad_arguments_are_refused() {
+    let g = write("args.json", &valid_genome().to_string());
+    for (args, needle) in [
+        (vec!["swim"], "--creature"),
+        (vec!["swim", "--creature", &g, "--steps", "0"], "--steps"),
+        (vec!["swim", "--creature", &g, "--steps", "-5"], "--steps"),
+        (vec!["swim", "--creature", &g, "--steps", "99999999999"], "--steps"),
+        (vec!["swim", "--creature", &g, "--dt", "0"], "--dt"),
+        (vec!["swim", "--creature", &g, "--dt", "inf"], "--dt"),
+        (vec!["swim", "--creature", &g, "--dt", "NaN"], "--dt"),
+        (vec!["swim", "--creature", &g, "--dt", "1e400"], "--dt"),
+        (vec!["swim", "--creature", &g, "--wat"], "--wat"),
+        (vec!["swim", "--creature"], "--creature"),
+        (vec!["fly"], "fly"),
+        (vec![], "usage"),
+        (vec!["random", "--out", "/tmp/x.json"], "--seed"),
+        (vec!["random", "--seed", "-1", "--out", "/tmp/x.json"], "--seed"),
+        (vec!["drag", "--radius", "-1", "--length", "1"], "--radius"),
+        (vec!["drag", "--radius", "0", "--length", "1"], "--radius"),
+        (vec!["drag", "--radius", "1e38", "--length", "1"], "--radius"),
+        (vec!["drag", "--radius", "0.1", "--length", "1", "--velocity", "1,2"], "--velocity"),
+        (vec!["drag", "--radius", "0.1", "--length", "1", "--angular", "a,b,c"], "--angular"),
+        (vec!["drag", "--radius", "0.1"], "--length"),
+    ] {
+        assert_refused(&run(&args), needle);
+    }
+}
