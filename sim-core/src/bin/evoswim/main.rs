@@ -14,7 +14,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: evoswim <random|drag|swim> [options]  (see README.md)";
+const USAGE: &str = "usage: evoswim <random|drag|swim|bench> [options]  (see README.md)";
 
 enum Failure {
     /// Bad input: exit 2.
@@ -56,6 +56,7 @@ fn run(raw: &[String]) -> Result<String, Failure> {
         "random" => cmd_random(rest),
         "drag" => cmd_drag(rest),
         "swim" => cmd_swim(rest),
+        "bench" => cmd_bench(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             std::process::exit(0)
@@ -165,4 +166,47 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
         write_file(&p, &buf)?;
     }
     Ok(report.to_json())
+}
+
+/// Times whole 500-step evaluations of one creature (default: the reference
+/// creature), each in a fresh world, after one warm-up evaluation.
+fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
+    use rayon::prelude::*;
+    use std::time::Instant;
+    let a = Args::parse(raw, &["--creature", "--evals", "--threads", "--steps"], &["--quiet"])?;
+    let path = a.get("--creature").unwrap_or("public/creatures/reference.json");
+    let evals = a.u32_in("--evals", 20, 1, 100_000)?;
+    let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
+    let threads = a.u32_in("--threads", 1, 1, 256)? as usize;
+    let genotype = load_genome(path)?;
+    let settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let one = |_: u32| {
+        let t = Instant::now();
+        let r = swim_with(&genotype, &settings, |_| {});
+        (t.elapsed().as_secs_f64(), r.steps as u64)
+    };
+    let warm = one(0);
+    let start = Instant::now();
+    let results: Vec<(f64, u64)> = pool.install(|| (0..evals).into_par_iter().map(one).collect());
+    let wall = start.elapsed().as_secs_f64();
+    let busy: f64 = results.iter().map(|r| r.0).sum();
+    let total_steps: u64 = results.iter().map(|r| r.1).sum();
+    let ph = sim_core::development::develop(&genotype);
+    Ok(to_json(serde_json::json!({
+        "creature": path,
+        "micros_per_step": busy * 1e6 / total_steps as f64,
+        "steps_per_second": total_steps as f64 / wall,
+        "evals_per_second": evals as f64 / wall,
+        "evals": evals,
+        "steps": steps,
+        "warmup_seconds": warm.0,
+        "seconds": wall,
+        "body_parts": ph.parts.len(),
+        "dofs": ph.dofs(),
+        "threads": threads,
+    })))
 }
