@@ -87,7 +87,9 @@ mod tests {
         let bound = PI * PI * (n * n) as f32 * 1.8 / 2.0 * h * 1.5;
         assert!(max_jump < bound, "slope jump {max_jump} >= {bound}");
         // At a control point the slope is zero (cos has zero slope at 0 and pi).
-        let slope_at_p1 = (control_signal(&PTS, d, 0.0, 0.2 + h) - control_signal(&PTS, d, 0.0, 0.2 - h)) / (2.0 * h);
+        let slope_at_p1 = (control_signal(&PTS, d, 0.0, 0.2 + h)
+            - control_signal(&PTS, d, 0.0, 0.2 - h))
+            / (2.0 * h);
         assert!(slope_at_p1.abs() < 0.05, "{slope_at_p1}");
     }
 

@@ -110,7 +110,6 @@ pub fn develop(g: &Genotype) -> Phenotype {
     let mut parts: Vec<BodyPart> = Vec::with_capacity(MAX_PARTS);
     // Frames of parts with the origin at point 0, for the joining sequence.
     let mut starts: Vec<(Vec3, Quat)> = Vec::with_capacity(MAX_PARTS);
-    let mut scales: Vec<(f32, f32)> = Vec::with_capacity(MAX_PARTS);
     let mut counts_of: Vec<Vec<u8>> = Vec::with_capacity(MAX_PARTS);
 
     let root = &g.nodes[g.root];
@@ -127,13 +126,16 @@ pub fn develop(g: &Genotype) -> Phenotype {
         joint: None,
     });
     starts.push((Vec3::ZERO, Quat::IDENTITY));
-    scales.push((1.0, 1.0));
     let mut root_counts = vec![0u8; g.nodes.len()];
     root_counts[g.root] = 1;
     counts_of.push(root_counts);
 
     let mut queue: VecDeque<Pending> = VecDeque::new();
-    let enqueue_children = |queue: &mut VecDeque<Pending>, part: usize, node: usize, counts: &[u8], scale: (f32, f32)| {
+    let enqueue_children = |queue: &mut VecDeque<Pending>,
+                            part: usize,
+                            node: usize,
+                            counts: &[u8],
+                            scale: (f32, f32)| {
         for (ei, e) in g.edges.iter().enumerate() {
             if e.from != node {
                 continue;
@@ -215,7 +217,6 @@ pub fn develop(g: &Genotype) -> Phenotype {
         });
         starts.push((attach, rotation));
         let scale = (p.length_scale, p.radius_scale);
-        scales.push(scale);
         enqueue_children(&mut queue, index, p.node, &counts, scale);
         counts_of.push(counts);
     }

@@ -55,7 +55,10 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, Input
 /// Checks that `x` is finite and within `range`, naming `field` otherwise.
 pub fn check_range(field: &str, x: f32, range: (f32, f32)) -> Result<(), InputError> {
     if !x.is_finite() {
-        return Err(InputError::new(field, format!("{x} is not a finite number")));
+        return Err(InputError::new(
+            field,
+            format!("{x} is not a finite number"),
+        ));
     }
     if x < range.0 || x > range.1 {
         return Err(InputError::new(

@@ -7,7 +7,8 @@ use std::path::Path;
 
 /// Reads a UTF-8 text file of at most `MAX_FILE_BYTES` bytes.
 pub fn read_text_file(path: &Path) -> Result<String, InputError> {
-    let file = std::fs::File::open(path).map_err(|e| InputError::whole(format!("cannot open: {e}")))?;
+    let file =
+        std::fs::File::open(path).map_err(|e| InputError::whole(format!("cannot open: {e}")))?;
     if let Ok(meta) = file.metadata() {
         if meta.is_dir() {
             return Err(InputError::whole("is a directory, not a file"));

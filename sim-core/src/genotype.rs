@@ -204,7 +204,11 @@ impl EdgeGene {
 
 /// Checks `format` and `version` first, so that a file of another kind or a future
 /// version gets that message rather than a complaint about some field.
-pub fn check_header(value: &serde_json::Value, format: &str, version: u32) -> Result<(), InputError> {
+pub fn check_header(
+    value: &serde_json::Value,
+    format: &str,
+    version: u32,
+) -> Result<(), InputError> {
     let obj = value
         .as_object()
         .ok_or_else(|| InputError::whole("expected a JSON object"))?;
@@ -216,7 +220,12 @@ pub fn check_header(value: &serde_json::Value, format: &str, version: u32) -> Re
                 format!("is {f:?}, expected {format:?}"),
             ))
         }
-        None => return Err(InputError::new("format", format!("missing; expected {format:?}"))),
+        None => {
+            return Err(InputError::new(
+                "format",
+                format!("missing; expected {format:?}"),
+            ))
+        }
     }
     match obj.get("version") {
         Some(v) if v.as_u64() == Some(version as u64) => Ok(()),

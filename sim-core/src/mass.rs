@@ -40,7 +40,11 @@ pub struct MotorGains {
 impl MotorGains {
     /// `child_inertia_about_joint`: the child's moment of inertia about this DOF's
     /// axis through the joint.
-    pub fn for_joint(parent_radius: f32, child_radius: f32, child_inertia_about_joint: f32) -> Self {
+    pub fn for_joint(
+        parent_radius: f32,
+        child_radius: f32,
+        child_inertia_about_joint: f32,
+    ) -> Self {
         let r = parent_radius.max(child_radius);
         let max_torque = MUSCLE_STRESS * PI * r * r * r;
         let stiffness = max_torque / SATURATION_ANGLE;
@@ -63,14 +67,21 @@ mod tests {
             let (m, i) = capsule_mass(r, l, 1000.0);
             let mp = rapier3d::geometry::Capsule::new_z(l / 2.0, r);
             let props = rapier3d::parry::shape::Shape::mass_properties(&mp, 1000.0);
-            assert!((props.mass() - m).abs() / m < 1e-4, "mass {m} vs {}", props.mass());
+            assert!(
+                (props.mass() - m).abs() / m < 1e-4,
+                "mass {m} vs {}",
+                props.mass()
+            );
             let pi = props.principal_inertia();
             let mut got = [pi.x, pi.y, pi.z];
             let mut want = [i.x, i.y, i.z];
             got.sort_by(f32::total_cmp);
             want.sort_by(f32::total_cmp);
             for k in 0..3 {
-                assert!((got[k] - want[k]).abs() / want[k] < 1e-3, "{got:?} vs {want:?}");
+                assert!(
+                    (got[k] - want[k]).abs() / want[k] < 1e-3,
+                    "{got:?} vs {want:?}"
+                );
             }
         }
     }

@@ -8,7 +8,9 @@ use crate::rng::Rng;
 pub fn random_controller(rng: &mut Rng) -> ControllerGene {
     let n = rng.range_usize(CONTROL_POINTS.0, CONTROL_POINTS.1);
     ControllerGene {
-        points: (0..n).map(|_| rng.range_f32(CONTROL_VALUE.0, CONTROL_VALUE.1)).collect(),
+        points: (0..n)
+            .map(|_| rng.range_f32(CONTROL_VALUE.0, CONTROL_VALUE.1))
+            .collect(),
         phase: 0.0,
     }
 }

@@ -148,9 +148,18 @@ fn pose(position: Vec3, rotation: Quat) -> Pose {
 fn hinge(axis: usize) -> (JointAxesMask, JointAxis) {
     let lin = JointAxesMask::LIN_X | JointAxesMask::LIN_Y | JointAxesMask::LIN_Z;
     match axis {
-        0 => (lin | JointAxesMask::ANG_Y | JointAxesMask::ANG_Z, JointAxis::AngX),
-        1 => (lin | JointAxesMask::ANG_X | JointAxesMask::ANG_Z, JointAxis::AngY),
-        _ => (lin | JointAxesMask::ANG_X | JointAxesMask::ANG_Y, JointAxis::AngZ),
+        0 => (
+            lin | JointAxesMask::ANG_Y | JointAxesMask::ANG_Z,
+            JointAxis::AngX,
+        ),
+        1 => (
+            lin | JointAxesMask::ANG_X | JointAxesMask::ANG_Z,
+            JointAxis::AngY,
+        ),
+        _ => (
+            lin | JointAxesMask::ANG_X | JointAxesMask::ANG_Y,
+            JointAxis::AngZ,
+        ),
     }
 }
 
@@ -161,11 +170,13 @@ impl Swimmer {
     }
 
     pub fn from_phenotype(phenotype: Phenotype, settings: &WorldSettings) -> Swimmer {
-        let mut params = IntegrationParameters::default();
-        params.dt = settings.dt;
-        params.num_solver_iterations = settings.solver_iterations.max(1);
-        // Our own blow-up test needs to see the real speed: no clamp at 400 m/s.
-        params.normalized_max_linear_velocity = Real::MAX;
+        let params = IntegrationParameters {
+            dt: settings.dt,
+            num_solver_iterations: settings.solver_iterations.max(1),
+            // Our own blow-up test needs to see the real speed: no clamp at 400 m/s.
+            normalized_max_linear_velocity: Real::MAX,
+            ..Default::default()
+        };
 
         let mut bodies = RigidBodySet::new();
         let mut multibody_joints = MultibodyJointSet::new();
@@ -194,7 +205,6 @@ impl Swimmer {
             let (Some(parent), Some(joint)) = (p.parent, p.joint.as_ref()) else {
                 continue;
             };
-            let parent_part = &phenotype.parts[parent];
             // World pose of the joint frame: at the child's point 0, child's axes.
             let joint_pos = p.position + p.rotation * joint.child_anchor;
             let mut prev_body = parts[parent].body;
@@ -233,7 +243,6 @@ impl Swimmer {
                 prev_body = next_body;
                 prev_frame = Pose::IDENTITY;
             }
-            let _ = parent_part;
         }
 
         // The PD motors: an implicit joint spring (stiffness) and joint damping, both in
@@ -246,11 +255,14 @@ impl Swimmer {
             mb.damping_mut().fill(0.0);
         }
         for (handle, dof) in joints {
-            let Some((mb, link)) = multibody_joints.get_mut(handle) else { continue };
+            let Some((mb, link)) = multibody_joints.get_mut(handle) else {
+                continue;
+            };
             let slot = 3 + dof.axis;
             let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
             let l = mb.link_mut(link).expect("link of a joint just inserted");
-            l.joint.set_spring(slot, dof.gains.stiffness, target_angle(u, dof.min, dof.max));
+            l.joint
+                .set_spring(slot, dof.gains.stiffness, target_angle(u, dof.min, dof.max));
             let index = l.assembly_id();
             mb.damping_mut()[index] = dof.gains.damping;
             motors.push(Motor {
@@ -333,7 +345,9 @@ impl Swimmer {
     fn drive_motors(&mut self, t: f32) {
         let d = self.phenotype.cycle_duration;
         let Some(handle) = self.multibody else { return };
-        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else { return };
+        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else {
+            return;
+        };
         for m in &self.motors {
             let u = control_signal(&m.points, d, m.phase, t);
             let target = target_angle(u, m.min, m.max);
@@ -400,7 +414,10 @@ impl Swimmer {
 
     /// Every body of the creature with its mass: parts, then virtual links.
     fn all_bodies(&self) -> impl Iterator<Item = (RigidBodyHandle, f32)> + '_ {
-        self.parts.iter().map(|p| (p.body, p.mass)).chain(self.links.iter().map(|l| (l.0, l.1)))
+        self.parts
+            .iter()
+            .map(|p| (p.body, p.mass))
+            .chain(self.links.iter().map(|l| (l.0, l.1)))
     }
 
     /// Newton's and Euler's laws for the whole body, enforced:
@@ -430,7 +447,9 @@ impl Swimmer {
             return;
         }
         let root_offset = self.bodies[self.parts[0].body].translation() + dx - want_x;
-        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else { return };
+        let Some((mb, _)) = self.multibody_joints.get_mut(handle) else {
+            return;
+        };
         {
             let root_dv = dv + dw.cross(root_offset);
             let mut gv = mb.generalized_velocity_mut();
@@ -458,9 +477,12 @@ impl Swimmer {
     fn momentum(&self) -> Momentum {
         let (com, velocity) = self.measure_com();
         let angular = self.angular_momentum(com).0;
-        Momentum { com, velocity, angular }
+        Momentum {
+            com,
+            velocity,
+            angular,
+        }
     }
-
 
     /// One fixed step. Returns the blow-up once the run has blown up.
     pub fn step(&mut self) -> Result<(), BlowUp> {
@@ -510,11 +532,15 @@ impl Swimmer {
             let (x, v, w) = (rb.translation(), rb.linvel(), rb.angvel());
             let q = rb.rotation();
             if !(x.is_finite() && v.is_finite() && w.is_finite() && q.is_finite()) {
-                return Some(format!("body part {i} has a non-finite position or velocity"));
+                return Some(format!(
+                    "body part {i} has a non-finite position or velocity"
+                ));
             }
             let speed = v.length();
             if speed > BLOW_UP_SPEED {
-                return Some(format!("body part {i} moves at {speed:.0} m/s, over {BLOW_UP_SPEED} m/s"));
+                return Some(format!(
+                    "body part {i} moves at {speed:.0} m/s, over {BLOW_UP_SPEED} m/s"
+                ));
             }
         }
         None
@@ -586,7 +612,6 @@ impl Swimmer {
         (rb.linvel(), rb.angvel())
     }
 
-
     /// Sets the whole body moving rigidly: the root part with `linvel` and every part
     /// turning with `angvel` about the root's centre. For tests and pushes.
     pub fn push(&mut self, linvel: Vec3, angvel: Vec3) {
@@ -621,7 +646,8 @@ impl Swimmer {
             let rb = &self.bodies[p.body];
             let q = *rb.rotation();
             let w = q.inverse() * rb.angvel();
-            e += 0.5 * p.mass * rb.linvel().length_squared() + 0.5 * (p.inertia * w * w).element_sum();
+            e += 0.5 * p.mass * rb.linvel().length_squared()
+                + 0.5 * (p.inertia * w * w).element_sum();
         }
         for (h, m, i) in &self.links {
             let rb = &self.bodies[*h];
@@ -635,7 +661,9 @@ impl Swimmer {
     pub fn max_joint_gap(&self) -> f32 {
         let mut worst = 0.0f32;
         for (i, p) in self.phenotype.parts.iter().enumerate() {
-            let (Some(parent), Some(j)) = (p.parent, p.joint.as_ref()) else { continue };
+            let (Some(parent), Some(j)) = (p.parent, p.joint.as_ref()) else {
+                continue;
+            };
             let a = self.bodies[self.parts[parent].body].position() * j.parent_anchor;
             let b = self.bodies[self.parts[i].body].position() * j.child_anchor;
             worst = worst.max(a.distance(b));

@@ -8,7 +8,10 @@ fn bin() -> &'static str {
 }
 
 fn run(args: &[&str]) -> Output {
-    Command::new(bin()).args(args).output().expect("run evoswim")
+    Command::new(bin())
+        .args(args)
+        .output()
+        .expect("run evoswim")
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -29,7 +32,10 @@ fn assert_refused(out: &Output, needle: &str) {
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 1, "one line expected: {err}");
     assert!(lines[0].starts_with("error: "), "{err}");
-    assert!(lines[0].contains(needle), "{err:?} should mention {needle:?}");
+    assert!(
+        lines[0].contains(needle),
+        "{err:?} should mention {needle:?}"
+    );
     assert!(out.stdout.is_empty());
 }
 
@@ -55,9 +61,22 @@ fn random_then_swim_prints_the_contract_fields() {
         assert!(r.get(k).is_some(), "random lacks {k}");
     }
     let out = run(&["swim", "--creature", p.to_str().unwrap(), "--steps", "100"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for k in ["distance", "fitness", "mean_speed", "body_length", "body_parts", "dofs", "blew_up", "steps"] {
+    for k in [
+        "distance",
+        "fitness",
+        "mean_speed",
+        "body_length",
+        "body_parts",
+        "dofs",
+        "blew_up",
+        "steps",
+    ] {
         assert!(s.get(k).is_some(), "swim lacks {k}");
     }
     assert_eq!(s["steps"], 100);
@@ -73,7 +92,15 @@ fn random_then_swim_prints_the_contract_fields() {
 fn swim_writes_a_trace() {
     let g = write("t.json", &valid_genome().to_string());
     let trace = tmp("trace.csv");
-    let out = run(&["swim", "--creature", &g, "--steps", "30", "--trace", trace.to_str().unwrap()]);
+    let out = run(&[
+        "swim",
+        "--creature",
+        &g,
+        "--steps",
+        "30",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
     assert!(out.status.success());
     let csv = std::fs::read_to_string(trace).unwrap();
     assert_eq!(csv.lines().count(), 31);
@@ -82,14 +109,41 @@ fn swim_writes_a_trace() {
 
 #[test]
 fn drag_matches_equation_two() {
-    let out = run(&["drag", "--radius", "0.1", "--length", "0.5", "--velocity", "2,0,0", "--angular", "0,0,0"]);
+    let out = run(&[
+        "drag",
+        "--radius",
+        "0.1",
+        "--length",
+        "0.5",
+        "--velocity",
+        "2,0,0",
+        "--angular",
+        "0,0,0",
+    ]);
     assert!(out.status.success());
     let d: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let fx = d["force"][0].as_f64().unwrap();
     // rho (2 R L + pi R^2) v^2 = 1000 * 0.131416 * 4
     assert!((fx + 525.66).abs() < 0.05, "{fx}");
-    let printed = run(&["drag", "--radius", "0.2", "--length", "0.6", "--angular", "1,0,0", "--printed"]);
-    let consistent = run(&["drag", "--radius", "0.2", "--length", "0.6", "--angular", "1,0,0"]);
+    let printed = run(&[
+        "drag",
+        "--radius",
+        "0.2",
+        "--length",
+        "0.6",
+        "--angular",
+        "1,0,0",
+        "--printed",
+    ]);
+    let consistent = run(&[
+        "drag",
+        "--radius",
+        "0.2",
+        "--length",
+        "0.6",
+        "--angular",
+        "1,0,0",
+    ]);
     let tp: serde_json::Value = serde_json::from_slice(&printed.stdout).unwrap();
     let tc: serde_json::Value = serde_json::from_slice(&consistent.stdout).unwrap();
     assert!((tp["torque"][0].as_f64().unwrap() + 20.235).abs() < 0.01);
@@ -107,18 +161,62 @@ fn bad_genome_files_are_refused() {
     };
     set("format", &|v| v["format"] = "evoswim-path".into(), "format");
     set("version", &|v| v["version"] = 2.into(), "version");
-    set("negative", &|v| v["nodes"][0]["radius"] = (-0.2).into(), "nodes[0].radius");
-    set("zero", &|v| v["nodes"][0]["length"] = 0.into(), "nodes[0].length");
-    set("absurd", &|v| v["nodes"][0]["length"] = 1e30.into(), "nodes[0].length");
-    set("missing node", &|v| v["edges"][0]["to"] = 99.into(), "edges[0].to");
+    set(
+        "negative",
+        &|v| v["nodes"][0]["radius"] = (-0.2).into(),
+        "nodes[0].radius",
+    );
+    set(
+        "zero",
+        &|v| v["nodes"][0]["length"] = 0.into(),
+        "nodes[0].length",
+    );
+    set(
+        "absurd",
+        &|v| v["nodes"][0]["length"] = 1e30.into(),
+        "nodes[0].length",
+    );
+    set(
+        "missing node",
+        &|v| v["edges"][0]["to"] = 99.into(),
+        "edges[0].to",
+    );
     set("root", &|v| v["root"] = 50.into(), "root");
-    set("recursion", &|v| v["nodes"][0]["recursion_limit"] = 1_000_000.into(), "nodes[0].recursion_limit");
-    set("dofs", &|v| v["nodes"][0]["dofs"] = serde_json::json!([]), "nodes[0].dofs");
-    set("points", &|v| v["nodes"][0]["dofs"][0]["controller"]["points"] = serde_json::json!([0.5]), "points");
-    set("point value", &|v| v["nodes"][0]["dofs"][0]["controller"]["points"][0] = 3.into(), "points[0]");
-    set("type", &|v| v["cycle_duration"] = "fast".into(), "cycle_duration");
-    set("unknown", &|v| v["nodes"][0]["lenght"] = 0.5.into(), "lenght");
-    set("duration", &|v| v["cycle_duration"] = 0.into(), "cycle_duration");
+    set(
+        "recursion",
+        &|v| v["nodes"][0]["recursion_limit"] = 1_000_000.into(),
+        "nodes[0].recursion_limit",
+    );
+    set(
+        "dofs",
+        &|v| v["nodes"][0]["dofs"] = serde_json::json!([]),
+        "nodes[0].dofs",
+    );
+    set(
+        "points",
+        &|v| v["nodes"][0]["dofs"][0]["controller"]["points"] = serde_json::json!([0.5]),
+        "points",
+    );
+    set(
+        "point value",
+        &|v| v["nodes"][0]["dofs"][0]["controller"]["points"][0] = 3.into(),
+        "points[0]",
+    );
+    set(
+        "type",
+        &|v| v["cycle_duration"] = "fast".into(),
+        "cycle_duration",
+    );
+    set(
+        "unknown",
+        &|v| v["nodes"][0]["lenght"] = 0.5.into(),
+        "lenght",
+    );
+    set(
+        "duration",
+        &|v| v["cycle_duration"] = 0.into(),
+        "cycle_duration",
+    );
     for (name, v, needle) in cases {
         let out = swim_genome(&format!("bad-{}.json", name.replace(' ', "-")), &v);
         assert_refused(&out, needle);
@@ -127,9 +225,17 @@ fn bad_genome_files_are_refused() {
 
 #[test]
 fn broken_files_are_refused() {
-    let huge_exponent = valid_genome().to_string().replacen("\"cycle_duration\":", "\"cycle_duration\":1e999,\"x\":", 1);
+    let huge_exponent = valid_genome().to_string().replacen(
+        "\"cycle_duration\":",
+        "\"cycle_duration\":1e999,\"x\":",
+        1,
+    );
     for (name, text, needle) in [
-        ("invalid.json", "{\"format\": \"evoswim-genome\", ", "invalid JSON"),
+        (
+            "invalid.json",
+            "{\"format\": \"evoswim-genome\", ",
+            "invalid JSON",
+        ),
         ("array.json", "[1, 2, 3]", "object"),
         ("empty.json", "", "invalid JSON"),
         ("inf.json", huge_exponent.as_str(), "invalid JSON"),
@@ -151,7 +257,10 @@ fn broken_files_are_refused() {
     let _ = std::fs::remove_file(&p);
     // A device that never ends.
     assert_refused(&run(&["swim", "--creature", "/dev/zero"]), "limit");
-    assert_refused(&run(&["swim", "--creature", "/no/such/file.json"]), "cannot open");
+    assert_refused(
+        &run(&["swim", "--creature", "/no/such/file.json"]),
+        "cannot open",
+    );
     assert_refused(&run(&["swim", "--creature", "/tmp"]), "directory");
 }
 
@@ -162,7 +271,10 @@ fn bad_arguments_are_refused() {
         (vec!["swim"], "--creature"),
         (vec!["swim", "--creature", &g, "--steps", "0"], "--steps"),
         (vec!["swim", "--creature", &g, "--steps", "-5"], "--steps"),
-        (vec!["swim", "--creature", &g, "--steps", "99999999999"], "--steps"),
+        (
+            vec!["swim", "--creature", &g, "--steps", "99999999999"],
+            "--steps",
+        ),
         (vec!["swim", "--creature", &g, "--dt", "0"], "--dt"),
         (vec!["swim", "--creature", &g, "--dt", "inf"], "--dt"),
         (vec!["swim", "--creature", &g, "--dt", "NaN"], "--dt"),
@@ -172,12 +284,40 @@ fn bad_arguments_are_refused() {
         (vec!["fly"], "fly"),
         (vec![], "usage"),
         (vec!["random", "--out", "/tmp/x.json"], "--seed"),
-        (vec!["random", "--seed", "-1", "--out", "/tmp/x.json"], "--seed"),
+        (
+            vec!["random", "--seed", "-1", "--out", "/tmp/x.json"],
+            "--seed",
+        ),
         (vec!["drag", "--radius", "-1", "--length", "1"], "--radius"),
         (vec!["drag", "--radius", "0", "--length", "1"], "--radius"),
-        (vec!["drag", "--radius", "1e38", "--length", "1"], "--radius"),
-        (vec!["drag", "--radius", "0.1", "--length", "1", "--velocity", "1,2"], "--velocity"),
-        (vec!["drag", "--radius", "0.1", "--length", "1", "--angular", "a,b,c"], "--angular"),
+        (
+            vec!["drag", "--radius", "1e38", "--length", "1"],
+            "--radius",
+        ),
+        (
+            vec![
+                "drag",
+                "--radius",
+                "0.1",
+                "--length",
+                "1",
+                "--velocity",
+                "1,2",
+            ],
+            "--velocity",
+        ),
+        (
+            vec![
+                "drag",
+                "--radius",
+                "0.1",
+                "--length",
+                "1",
+                "--angular",
+                "a,b,c",
+            ],
+            "--angular",
+        ),
         (vec!["drag", "--radius", "0.1"], "--length"),
     ] {
         assert_refused(&run(&args), needle);

@@ -18,7 +18,10 @@ fn child_placed_by_the_joining_sequence() {
     // Parent 0.6 m along z; child 0.4 m attached at Lpercent 0.5, phi = pi/2: it
     // turns about its own y axis and sticks out along the parent's +x.
     let g = genotype(
-        vec![node(0.6, 0.1, 1, 1, &[0.0, 0.0]), node(0.4, 0.1, 1, 1, &[0.0, 0.0])],
+        vec![
+            node(0.6, 0.1, 1, 1, &[0.0, 0.0]),
+            node(0.4, 0.1, 1, 1, &[0.0, 0.0]),
+        ],
         vec![edge(0, 1, 0.5, 0.0, FRAC_PI_2, 0.0)],
     );
     let ph = develop(&g);
@@ -26,29 +29,44 @@ fn child_placed_by_the_joining_sequence() {
     let (p, c) = (&ph.parts[0], &ph.parts[1]);
     // Relative to the parent's point 0 (its centre minus 0.3 along z).
     let parent_start = p.position - Vec3::new(0.0, 0.0, 0.3);
-    assert!(close(c.position - parent_start, Vec3::new(0.2, 0.0, 0.3)), "{}", c.position - parent_start);
+    assert!(
+        close(c.position - parent_start, Vec3::new(0.2, 0.0, 0.3)),
+        "{}",
+        c.position - parent_start
+    );
     assert!(close(c.rotation * Vec3::Z, Vec3::X));
 
     // theta turns the child about the parent's z axis: theta = pi/2 points it along +y.
     let g = genotype(
-        vec![node(0.6, 0.1, 1, 1, &[0.0, 0.0]), node(0.4, 0.1, 1, 1, &[0.0, 0.0])],
+        vec![
+            node(0.6, 0.1, 1, 1, &[0.0, 0.0]),
+            node(0.4, 0.1, 1, 1, &[0.0, 0.0]),
+        ],
         vec![edge(0, 1, 1.0, FRAC_PI_2, FRAC_PI_2, 0.0)],
     );
     let ph = develop(&g);
     let parent_start = ph.parts[0].position - Vec3::new(0.0, 0.0, 0.3);
     assert!(close(ph.parts[1].rotation * Vec3::Z, Vec3::Y));
-    assert!(close(ph.parts[1].position - parent_start, Vec3::new(0.0, 0.2, 0.6)));
+    assert!(close(
+        ph.parts[1].position - parent_start,
+        Vec3::new(0.0, 0.2, 0.6)
+    ));
 
     // delta spins the child about its own axis: the axis stays, its x axis turns.
     let g = genotype(
-        vec![node(0.6, 0.1, 1, 1, &[0.0, 0.0]), node(0.4, 0.1, 1, 1, &[0.0, 0.0])],
+        vec![
+            node(0.6, 0.1, 1, 1, &[0.0, 0.0]),
+            node(0.4, 0.1, 1, 1, &[0.0, 0.0]),
+        ],
         vec![edge(0, 1, 1.0, 0.0, 0.0, FRAC_PI_2)],
     );
     let ph = develop(&g);
     assert!(close(ph.parts[1].rotation * Vec3::Z, Vec3::Z));
     assert!(close(ph.parts[1].rotation * Vec3::X, Vec3::Y));
     let j = ph.parts[1].joint.as_ref().unwrap();
-    assert!(j.neutral.abs_diff_eq(Quat::from_rotation_z(FRAC_PI_2), 1e-6));
+    assert!(j
+        .neutral
+        .abs_diff_eq(Quat::from_rotation_z(FRAC_PI_2), 1e-6));
 }
 
 #[test]
@@ -99,32 +117,75 @@ fn central_body_is_nearest_the_centre_of_mass() {
 
 fn genotype_strategy() -> impl Strategy<Value = Genotype> {
     // Mostly in range, sometimes out: validation must refuse, development must hold.
-    let f = |lo: f32, hi: f32| prop_oneof![400 => lo..=hi, 1 => -10.0f32..10.0, 1 => Just(f32::NAN)];
+    let f =
+        |lo: f32, hi: f32| prop_oneof![400 => lo..=hi, 1 => -10.0f32..10.0, 1 => Just(f32::NAN)];
     let controller = (proptest::collection::vec(f(-1.0, 1.0), 2..=6), f(0.0, 1.0))
         .prop_map(|(points, phase)| ControllerGene { points, phase });
-    let dof = (f(-1.5, 0.0), f(0.0, 1.5), controller).prop_map(|(min, max, controller)| DofGene { min, max, controller });
-    let node = (f(0.2, 1.0), f(0.1, 0.4), prop_oneof![50 => 1u32..=10, 1 => 0u32..2_000_000], proptest::collection::vec(dof, 1..=3))
-        .prop_map(|(length, radius, recursion_limit, dofs)| NodeGene { length, radius, recursion_limit, dofs });
-    let edge = (0usize..7, 0usize..7, f(0.0, 1.0), f(0.0, PI), f(0.0, PI), f(0.0, PI), f(0.5, 2.0), f(0.5, 2.0))
-        .prop_map(|(from, to, l_percent, theta, phi, delta, length_scale, radius_scale)| EdgeGene {
-            from, to, l_percent, theta, phi, delta, length_scale, radius_scale,
+    let dof = (f(-1.5, 0.0), f(0.0, 1.5), controller).prop_map(|(min, max, controller)| DofGene {
+        min,
+        max,
+        controller,
+    });
+    let node = (
+        f(0.2, 1.0),
+        f(0.1, 0.4),
+        prop_oneof![50 => 1u32..=10, 1 => 0u32..2_000_000],
+        proptest::collection::vec(dof, 1..=3),
+    )
+        .prop_map(|(length, radius, recursion_limit, dofs)| NodeGene {
+            length,
+            radius,
+            recursion_limit,
+            dofs,
         });
-    (proptest::collection::vec(node, 1..6), proptest::collection::vec(edge, 0..10), 0usize..6, f(0.3, 1.2), proptest::bool::weighted(0.02))
+    let edge = (
+        0usize..7,
+        0usize..7,
+        f(0.0, 1.0),
+        f(0.0, PI),
+        f(0.0, PI),
+        f(0.0, PI),
+        f(0.5, 2.0),
+        f(0.5, 2.0),
+    )
+        .prop_map(
+            |(from, to, l_percent, theta, phi, delta, length_scale, radius_scale)| EdgeGene {
+                from,
+                to,
+                l_percent,
+                theta,
+                phi,
+                delta,
+                length_scale,
+                radius_scale,
+            },
+        );
+    (
+        proptest::collection::vec(node, 1..6),
+        proptest::collection::vec(edge, 0..10),
+        0usize..6,
+        f(0.3, 1.2),
+        proptest::bool::weighted(0.02),
+    )
         .prop_map(|(nodes, mut edges, root, cycle_duration, corrupt)| {
             let n = nodes.len();
             if !corrupt {
-                for e in edges.iter_mut() { e.from %= n; e.to %= n; }
+                for e in edges.iter_mut() {
+                    e.from %= n;
+                    e.to %= n;
+                }
             }
             let root = if corrupt { root } else { root % n };
             Genotype {
-            format: GENOME_FORMAT.into(),
-            version: GENOME_VERSION,
-            cycle_duration,
-            root,
-            nodes,
-            edges,
-            provenance: None,
-        }})
+                format: GENOME_FORMAT.into(),
+                version: GENOME_VERSION,
+                cycle_duration,
+                root,
+                nodes,
+                edges,
+                provenance: None,
+            }
+        })
 }
 
 proptest! {
@@ -184,7 +245,10 @@ fn random_genotypes_have_three_to_ten_parts() {
         let g = sim_core::random::random_genotype(seed);
         g.validate().unwrap();
         let n = develop(&g).parts.len();
-        assert!((MIN_PARTS..=MAX_PARTS).contains(&n), "seed {seed}: {n} parts");
+        assert!(
+            (MIN_PARTS..=MAX_PARTS).contains(&n),
+            "seed {seed}: {n} parts"
+        );
     }
 }
 
@@ -196,7 +260,14 @@ fn the_property_strategy_mostly_makes_valid_genotypes() {
     let mut runner = TestRunner::deterministic();
     let strategy = genotype_strategy();
     let valid = (0..1000)
-        .filter(|_| strategy.new_tree(&mut runner).unwrap().current().validate().is_ok())
+        .filter(|_| {
+            strategy
+                .new_tree(&mut runner)
+                .unwrap()
+                .current()
+                .validate()
+                .is_ok()
+        })
         .count();
     assert!(valid > 300 && valid < 1000, "{valid} of 1000 valid");
 }

@@ -7,7 +7,10 @@ use sim_core::random::random_genotype;
 use sim_core::world::{Swimmer, WorldSettings};
 
 fn settings(dt: f32) -> WorldSettings {
-    WorldSettings { dt, ..Default::default() }
+    WorldSettings {
+        dt,
+        ..Default::default()
+    }
 }
 
 #[test]
@@ -28,12 +31,24 @@ fn pushed_capsule_slows_monotonically_and_never_reverses() {
                 s.step().unwrap();
                 let (nv, nw) = s.part_velocity(0);
                 if v.length() > 0.0 {
-                    assert!(nv.dot(v) > 0.0, "dt {dt} step {step}: velocity reversed {v} -> {nv}");
-                    assert!(nv.length() < v.length(), "dt {dt} step {step}: sped up {v} -> {nv}");
+                    assert!(
+                        nv.dot(v) > 0.0,
+                        "dt {dt} step {step}: velocity reversed {v} -> {nv}"
+                    );
+                    assert!(
+                        nv.length() < v.length(),
+                        "dt {dt} step {step}: sped up {v} -> {nv}"
+                    );
                 }
                 if w.length() > 0.0 {
-                    assert!(nw.dot(w) > 0.0, "dt {dt} step {step}: spin reversed {w} -> {nw}");
-                    assert!(nw.length() < w.length(), "dt {dt} step {step}: spun up {w} -> {nw}");
+                    assert!(
+                        nw.dot(w) > 0.0,
+                        "dt {dt} step {step}: spin reversed {w} -> {nw}"
+                    );
+                    assert!(
+                        nw.length() < w.length(),
+                        "dt {dt} step {step}: spun up {w} -> {nw}"
+                    );
                 }
                 v = nv;
                 w = nw;
@@ -60,7 +75,10 @@ fn limp_body_in_water_only_loses_energy() {
     for dt in [0.05f32, 0.01] {
         for seed in 0..6 {
             let g = random_genotype(seed);
-            let ws = WorldSettings { motors: false, ..settings(dt) };
+            let ws = WorldSettings {
+                motors: false,
+                ..settings(dt)
+            };
             let mut s = Swimmer::new(&g, &ws);
             s.push(Vec3::new(1.5, -0.5, 0.8), Vec3::new(0.3, 0.6, -0.4));
             let mut e = s.kinetic_energy();
@@ -68,7 +86,10 @@ fn limp_body_in_water_only_loses_energy() {
             for step in 0..300 {
                 s.step().unwrap();
                 let ne = s.kinetic_energy();
-                assert!(ne <= e * (1.0 + 1e-4) + 1e-6, "seed {seed} dt {dt} step {step}: {e} -> {ne}");
+                assert!(
+                    ne <= e * (1.0 + 1e-4) + 1e-6,
+                    "seed {seed} dt {dt} step {step}: {e} -> {ne}"
+                );
                 e = ne;
             }
             assert!(e < 0.05 * e0, "seed {seed}: {e} of {e0} left");
@@ -90,7 +111,10 @@ fn motors_holding_still_cannot_make_energy() {
             s.step().unwrap();
             max_e = max_e.max(s.kinetic_energy());
         }
-        assert!(max_e <= e0 * 1.0001, "dt {dt}: energy rose to {max_e} from {e0}");
+        assert!(
+            max_e <= e0 * 1.0001,
+            "dt {dt}: energy rose to {max_e} from {e0}"
+        );
         assert!(s.kinetic_energy() < 0.01 * e0);
     }
 }
@@ -101,7 +125,10 @@ fn no_water_no_swimming() {
     // however hard the body flaps.
     for seed in 0..5 {
         let g = random_genotype(seed);
-        let ws = WorldSettings { water: false, ..Default::default() };
+        let ws = WorldSettings {
+            water: false,
+            ..Default::default()
+        };
         let mut s = Swimmer::new(&g, &ws);
         let start = s.com();
         let p0 = s.poses();
@@ -114,15 +141,20 @@ fn no_water_no_swimming() {
         let moved: f32 = s.poses().iter().zip(&p0).map(|(a, b)| (a - b).abs()).sum();
         assert!(moved > 0.1, "seed {seed}: the body did not flap");
         let drift = s.com().distance(start);
-        assert!(drift < 1e-3, "seed {seed}: centre of mass drifted {drift} m in vacuum");
+        assert!(
+            drift < 1e-3,
+            "seed {seed}: centre of mass drifted {drift} m in vacuum"
+        );
         let mut w = Swimmer::new(&g, &WorldSettings::default());
         for _ in 0..500 {
             if w.step().is_err() {
                 break;
             }
         }
-        assert!(w.com().distance(start) > 10.0 * drift.max(1e-4) || w.com().distance(start) > 0.05,
-            "seed {seed}: in water it should move more than in vacuum");
+        assert!(
+            w.com().distance(start) > 10.0 * drift.max(1e-4) || w.com().distance(start) > 0.05,
+            "seed {seed}: in water it should move more than in vacuum"
+        );
     }
 }
 
@@ -183,7 +215,10 @@ fn motors_follow_their_controllers() {
 #[test]
 fn blow_up_is_detected_and_reported() {
     // No water to slow it: a part faster than 1000 m/s ends the run.
-    let ws = WorldSettings { water: false, ..Default::default() };
+    let ws = WorldSettings {
+        water: false,
+        ..Default::default()
+    };
     let mut s = Swimmer::new(&chain(3, 1, &[0.5, -0.5]), &ws);
     s.push(Vec3::new(1500.0, 0.0, 0.0), Vec3::ZERO);
     let err = s.step().unwrap_err();

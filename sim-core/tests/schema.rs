@@ -4,12 +4,19 @@ use sim_core::genotype::Genotype;
 use sim_core::ranges::*;
 
 fn schema() -> serde_json::Value {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../public/schema/genome.schema.json")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../public/schema/genome.schema.json"
+    ))
+    .unwrap();
     serde_json::from_str(&text).unwrap()
 }
 
 fn bounds(v: &serde_json::Value) -> (f64, f64) {
-    (v["minimum"].as_f64().unwrap(), v["maximum"].as_f64().unwrap())
+    (
+        v["minimum"].as_f64().unwrap(),
+        v["maximum"].as_f64().unwrap(),
+    )
 }
 
 fn same(a: (f64, f64), b: (f32, f32)) {
@@ -34,8 +41,14 @@ fn schema_ranges_match_the_validation() {
     assert_eq!(pts["maxItems"].as_u64().unwrap() as usize, CONTROL_POINTS.1);
     let dofs = &d["node"]["properties"]["dofs"];
     assert_eq!(dofs["maxItems"].as_u64().unwrap() as usize, DOFS.1);
-    assert_eq!(s["properties"]["nodes"]["maxItems"].as_u64().unwrap() as usize, MAX_NODES);
-    assert_eq!(s["properties"]["edges"]["maxItems"].as_u64().unwrap() as usize, MAX_EDGES);
+    assert_eq!(
+        s["properties"]["nodes"]["maxItems"].as_u64().unwrap() as usize,
+        MAX_NODES
+    );
+    assert_eq!(
+        s["properties"]["edges"]["maxItems"].as_u64().unwrap() as usize,
+        MAX_EDGES
+    );
 }
 
 #[test]

@@ -35,7 +35,9 @@ pub fn random_genome_json(seed: u64) -> String {
 /// Validates genome JSON; returns the normalised JSON or throws a one-line error.
 #[wasm_bindgen]
 pub fn validate_genome_json(genome_json: &str) -> Result<String, JsError> {
-    Genotype::from_json(genome_json).map(|g| g.to_json()).map_err(err)
+    Genotype::from_json(genome_json)
+        .map(|g| g.to_json())
+        .map_err(err)
 }
 
 /// A creature stepping in its own world, for drawing. Call `free()` when done.

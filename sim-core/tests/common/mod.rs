@@ -3,22 +3,44 @@
 use sim_core::genotype::*;
 
 pub fn controller(points: &[f32]) -> ControllerGene {
-    ControllerGene { points: points.to_vec(), phase: 0.0 }
+    ControllerGene {
+        points: points.to_vec(),
+        phase: 0.0,
+    }
 }
 
-pub fn node(length: f32, radius: f32, recursion_limit: u32, dofs: usize, points: &[f32]) -> NodeGene {
+pub fn node(
+    length: f32,
+    radius: f32,
+    recursion_limit: u32,
+    dofs: usize,
+    points: &[f32],
+) -> NodeGene {
     NodeGene {
         length,
         radius,
         recursion_limit,
         dofs: (0..dofs)
-            .map(|_| DofGene { min: -0.6, max: 0.6, controller: controller(points) })
+            .map(|_| DofGene {
+                min: -0.6,
+                max: 0.6,
+                controller: controller(points),
+            })
             .collect(),
     }
 }
 
 pub fn edge(from: usize, to: usize, l_percent: f32, theta: f32, phi: f32, delta: f32) -> EdgeGene {
-    EdgeGene { from, to, l_percent, theta, phi, delta, length_scale: 1.0, radius_scale: 1.0 }
+    EdgeGene {
+        from,
+        to,
+        l_percent,
+        theta,
+        phi,
+        delta,
+        length_scale: 1.0,
+        radius_scale: 1.0,
+    }
 }
 
 pub fn genotype(nodes: Vec<NodeGene>, edges: Vec<EdgeGene>) -> Genotype {
@@ -40,5 +62,8 @@ pub fn lone_capsule(length: f32, radius: f32) -> Genotype {
 
 /// A chain of `n` parts, each bending about its joint, driven by `points`.
 pub fn chain(n: u32, dofs: usize, points: &[f32]) -> Genotype {
-    genotype(vec![node(0.5, 0.12, n, dofs, points)], vec![edge(0, 0, 1.0, 0.0, 0.0, 0.0)])
+    genotype(
+        vec![node(0.5, 0.12, n, dofs, points)],
+        vec![edge(0, 0, 1.0, 0.0, 0.0, 0.0)],
+    )
 }

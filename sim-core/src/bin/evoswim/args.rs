@@ -26,7 +26,9 @@ impl Args {
                     Some(v) => v,
                     None => {
                         i += 1;
-                        raw.get(i).cloned().ok_or_else(|| format!("{name}: needs a value"))?
+                        raw.get(i)
+                            .cloned()
+                            .ok_or_else(|| format!("{name}: needs a value"))?
                     }
                 };
                 if values.insert(name.clone(), v).is_some() {
@@ -81,7 +83,9 @@ impl Args {
     }
 
     pub fn vec3(&self, name: &str, default: [f32; 3], lo: f32, hi: f32) -> Result<[f32; 3], Fail> {
-        let Some(v) = self.get(name) else { return Ok(default) };
+        let Some(v) = self.get(name) else {
+            return Ok(default);
+        };
         let parts: Vec<&str> = v.split(',').collect();
         if parts.len() != 3 {
             return Err(format!("{name}: {v:?} is not three numbers X,Y,Z"));

@@ -67,7 +67,8 @@ fn run(raw: &[String]) -> Result<String, Failure> {
 
 /// Reads and validates a genome file; errors name the file, then the field.
 fn load_genome(path: &str) -> Result<Genotype, Failure> {
-    let text = read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    let text =
+        read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
     Genotype::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
 }
 
@@ -105,7 +106,13 @@ fn cmd_random(raw: &[String]) -> Result<String, Failure> {
 fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
     let a = Args::parse(
         raw,
-        &["--radius", "--length", "--velocity", "--angular", "--density"],
+        &[
+            "--radius",
+            "--length",
+            "--velocity",
+            "--angular",
+            "--density",
+        ],
         &["--printed", "--quiet"],
     )?;
     let radius = args::parse_f32("--radius", a.required("--radius")?, 1e-6, 1e3)?;
@@ -113,7 +120,11 @@ fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
     let v = a.vec3("--velocity", [0.0; 3], -1e4, 1e4)?;
     let w = a.vec3("--angular", [0.0; 3], -1e4, 1e4)?;
     let density = a.f32_in("--density", sim_core::ranges::WATER_DENSITY, 1e-6, 1e5)?;
-    let form = if a.has("--printed") { DragForm::Printed } else { DragForm::Consistent };
+    let form = if a.has("--printed") {
+        DragForm::Printed
+    } else {
+        DragForm::Consistent
+    };
     let c = DragCoefficients::new(radius, length, density, form);
     let (f, t) = c.raw(glam::Vec3::from(v), glam::Vec3::from(w));
     Ok(to_json(serde_json::json!({
@@ -130,7 +141,13 @@ fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
 fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     let a = Args::parse(
         raw,
-        &["--creature", "--steps", "--dt", "--trace", "--solver-iterations"],
+        &[
+            "--creature",
+            "--steps",
+            "--dt",
+            "--trace",
+            "--solver-iterations",
+        ],
         &["--printed", "--quiet"],
     )?;
     let path = a.required("--creature")?;
@@ -141,9 +158,19 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     if a.has("--printed") {
         settings.world.drag_form = DragForm::Printed;
     }
-    settings.world.solver_iterations = a.u32_in("--solver-iterations", settings.world.solver_iterations as u32, 1, 64)? as usize;
+    settings.world.solver_iterations = a.u32_in(
+        "--solver-iterations",
+        settings.world.solver_iterations as u32,
+        1,
+        64,
+    )? as usize;
 
-    let mut trace = a.get("--trace").map(|p| (p.to_string(), String::from("step,time,com_x,com_y,com_z,vel_x,vel_y,vel_z,fitness\n")));
+    let mut trace = a.get("--trace").map(|p| {
+        (
+            p.to_string(),
+            String::from("step,time,com_x,com_y,com_z,vel_x,vel_y,vel_z,fitness\n"),
+        )
+    });
     let report = swim_with(&genotype, &settings, |s| {
         if let Some((_, buf)) = trace.as_mut() {
             let c = s.com();
@@ -173,8 +200,14 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
 fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     use rayon::prelude::*;
     use std::time::Instant;
-    let a = Args::parse(raw, &["--creature", "--evals", "--threads", "--steps"], &["--quiet"])?;
-    let path = a.get("--creature").unwrap_or("public/creatures/reference.json");
+    let a = Args::parse(
+        raw,
+        &["--creature", "--evals", "--threads", "--steps"],
+        &["--quiet"],
+    )?;
+    let path = a
+        .get("--creature")
+        .unwrap_or("public/creatures/reference.json");
     let evals = a.u32_in("--evals", 20, 1, 100_000)?;
     let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
     let threads = a.u32_in("--threads", 1, 1, 256)? as usize;

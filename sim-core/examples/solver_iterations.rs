@@ -1,4 +1,5 @@
-//! Exploration: solver iterations vs speed, joint gap and blow-ups over random creatures.
+//! Measures how rapier's solver iterations (substeps) change cost, joint gap and swimming
+//! over 40 random creatures: `cargo run --release --example solver_iterations`.
 use sim_core::random::random_genotype;
 use sim_core::world::{Swimmer, WorldSettings};
 use std::time::Instant;
@@ -12,11 +13,18 @@ fn main() {
         let mut parts = 0;
         for seed in 0..40u64 {
             let g = random_genotype(seed);
-            let ws = WorldSettings { solver_iterations: iters, joint_limits: std::env::var("LIMITS").is_ok(), ..Default::default() };
+            let ws = WorldSettings {
+                solver_iterations: iters,
+                joint_limits: std::env::var("LIMITS").is_ok(),
+                ..Default::default()
+            };
             let mut s = Swimmer::new(&g, &ws);
             parts += s.body_parts();
             for _ in 0..500 {
-                if s.step().is_err() { blow += 1; break; }
+                if s.step().is_err() {
+                    blow += 1;
+                    break;
+                }
                 gap = gap.max(s.max_joint_gap());
                 total_steps += 1;
             }

@@ -1,0 +1,67 @@
+#!/usr/bin/env node
+// `evoswim swim` through the WebAssembly build under Node:
+//   npm run --silent swim:wasm -- --creature FILE [--steps 500] [--dt 0.05]
+// Prints the JSON swim_json returns, exactly, plus a newline: the same bytes as the
+// native CLI. Bad input: one line `error: <file or flag>: <message>` on stderr, exit 2.
+import { readFileSync, statSync } from 'node:fs';
+import { UsageError, oneLine, parseDt, parseFlags, parseSteps } from './lib/args.mjs';
+import { loadPkg } from './lib/wasm-node.mjs';
+
+const MAX_FILE_BYTES = 1024 * 1024;
+const USAGE = 'usage: npm run --silent swim:wasm -- --creature FILE [--steps N] [--dt X] [--quiet]\n';
+
+function readCreature(file) {
+  let size;
+  try {
+    const st = statSync(file);
+    if (!st.isFile()) throw new UsageError(file, 'not a file');
+    size = st.size;
+  } catch (e) {
+    if (e instanceof UsageError) throw e;
+    throw new UsageError(file, `cannot open: ${e.code === 'ENOENT' ? 'no such file' : e.message}`);
+  }
+  if (size > MAX_FILE_BYTES) throw new UsageError(file, `file is ${size} bytes, over the 1 MiB limit`);
+  try {
+    return readFileSync(file, 'utf8');
+  } catch (e) {
+    throw new UsageError(file, e.message);
+  }
+}
+
+async function main(argv) {
+  if (argv.includes('--help') || argv.includes('-h')) {
+    process.stdout.write(USAGE);
+    return 0;
+  }
+  // --quiet is accepted as the native CLI does; this command prints no progress anyway.
+  const flags = parseFlags(argv, ['--creature', '--steps', '--dt'], ['--quiet']);
+  const file = flags.get('--creature');
+  if (file === undefined) throw new UsageError('--creature', 'required');
+  const steps = flags.has('--steps') ? parseSteps(flags.get('--steps')) : 500;
+  const dt = flags.has('--dt') ? parseDt(flags.get('--dt')) : 0.05;
+  const text = readCreature(file);
+  const pkg = await loadPkg();
+  let json;
+  try {
+    json = pkg.swim_json(text, steps, dt);
+  } catch (e) {
+    throw new UsageError(file, e instanceof Error ? e.message : String(e));
+  }
+  process.stdout.write(`${json}\n`);
+  return 0;
+}
+
+main(process.argv.slice(2)).then(
+  (code) => {
+    process.exitCode = code;
+  },
+  (e) => {
+    if (e instanceof UsageError) {
+      process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
+      process.exitCode = 2;
+    } else {
+      process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
+      process.exitCode = 1;
+    }
+  },
+);

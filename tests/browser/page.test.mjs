@@ -1,0 +1,213 @@
+// The built page (dist/) in headless Chromium: it loads, the worker steps the
+// creature, the canvas is drawn with the creature visible, and it moves.
+// Run after `vite build`: node --test tests/browser/
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before, describe, it } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+import { serve } from './server.mjs';
+
+const DIST = fileURLToPath(new URL('../../dist/', import.meta.url));
+const SHOT = process.env.EVOSWIM_SHOT; // save the first screenshot here, to look at
+
+function chromiumPath() {
+  if (process.env.CHROMIUM_PATH) return process.env.CHROMIUM_PATH;
+  try {
+    return execFileSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' }).trim();
+  } catch {
+    throw new Error('chromium not found: run `node scripts/setup.mjs --browser` (or set CHROMIUM_PATH)');
+  }
+}
+
+/** Pixel statistics of a PNG screenshot. */
+function stats(png) {
+  const { width, height, data } = PNG.sync.read(png);
+  const colours = new Set();
+  let warm = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    const r = data[i];
+    const g = data[i + 1];
+    const b = data[i + 2];
+    colours.add(((r >> 3) << 10) | ((g >> 3) << 5) | (b >> 3));
+    // The water is blue everywhere; the creature is orange and yellow.
+    if (r > b + 40 && r > 90) warm++;
+  }
+  return { width, height, data, pixels: width * height, colours: colours.size, warm };
+}
+
+function changedPixels(a, b) {
+  assert.equal(a.data.length, b.data.length, 'the two screenshots differ in size');
+  let changed = 0;
+  for (let i = 0; i < a.data.length; i += 4) {
+    const d = Math.abs(a.data[i] - b.data[i]) + Math.abs(a.data[i + 1] - b.data[i + 1]) + Math.abs(a.data[i + 2] - b.data[i + 2]);
+    if (d > 24) changed++;
+  }
+  return changed;
+}
+
+describe('the page in Chromium', () => {
+  let server;
+  let context;
+  let page;
+  let profile;
+  const problems = [];
+
+  before(async () => {
+    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}index.html is missing: run \`npx vite build\` first`);
+    server = await serve(DIST);
+    profile = mkdtempSync(join(tmpdir(), 'evoswim-chromium-'));
+    context = await chromium.launchPersistentContext(profile, {
+      executablePath: chromiumPath(),
+      headless: true,
+      viewport: { width: 960, height: 640 },
+      args: [
+        '--no-sandbox',
+        '--disable-gpu',
+        '--disable-quic',
+        '--no-first-run',
+        '--disable-background-networking',
+        '--disable-component-update',
+        '--disable-sync',
+        '--use-angle=swiftshader',
+        '--enable-unsafe-swiftshader',
+      ],
+    });
+    page = context.pages()[0] ?? (await context.newPage());
+    page.on('console', (msg) => {
+      // Warnings are SwiftShader's noise ("GPU stall due to ReadPixels"); errors count.
+      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
+    });
+    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
+    page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText ?? ''}`));
+    await page.goto(server.url, { waitUntil: 'load' });
+  });
+
+  after(async () => {
+    await context?.close().catch(() => {});
+    await server?.close();
+    if (profile) rmSync(profile, { recursive: true, force: true });
+  });
+
+  /** Asserts, and on failure shows what the page said. */
+  function check(fn) {
+    try {
+      fn();
+    } catch (e) {
+      if (!problems.length) throw e;
+      throw new Error(`${e.message}\npage problems:\n  ${problems.join('\n  ')}`, { cause: e });
+    }
+  }
+
+  /** Console errors and warnings, less the expected 404 while no reference.json ships. */
+  const unexpected = () => problems.filter((p) => !p.includes('creatures/reference.json'));
+
+  /** Waits for the worker to report at least `n` steps; explains a time-out. */
+  async function waitForSteps(n, timeout = 60_000) {
+    try {
+      await page.waitForFunction((k) => (window.__evoswim?.steps() ?? 0) >= k, n, { timeout });
+    } catch (e) {
+      const error = await page.getByTestId('error').textContent().catch(() => '?');
+      const note = await page.getByTestId('creature-note').textContent().catch(() => '?');
+      throw new Error(
+        `the worker did not reach ${n} steps: ${e.message}\nerror element: ${JSON.stringify(error)}\nnote: ${JSON.stringify(note)}\n` +
+          `requests: ${JSON.stringify(server.requests)}\npage problems:\n  ${problems.join('\n  ')}`,
+      );
+    }
+  }
+
+  it('loads under a sub-path and the worker steps the creature', async () => {
+    await waitForSteps(1);
+    const error = page.getByTestId('error');
+    check(() => assert.deepEqual(unexpected(), []));
+    assert.equal(await error.isHidden(), true, `error shown: ${await error.textContent()}`);
+    assert.equal((await page.getByTestId('workers').textContent())?.trim(), '1');
+    const parts = Number(await page.getByTestId('body-parts').textContent());
+    assert.ok(parts >= 3 && parts <= 10, `body parts ${parts}`);
+    const note = (await page.getByTestId('creature-note').textContent()) ?? '';
+    assert.match(note, /reference|random creature/i);
+    // Every request the page made was served (the reference may be absent for now).
+    const failed = server.requests.filter(([status, path]) => status !== 200 && !path.endsWith('creatures/reference.json'));
+    assert.deepEqual(failed, []);
+  });
+
+  it('draws the creature in the water, and it moves', async () => {
+    const canvas = page.getByTestId('scene');
+    const com0 = await page.evaluate(() => window.__evoswim.com());
+    const steps0 = await page.evaluate(() => window.__evoswim.steps());
+    const first = await canvas.screenshot();
+    if (SHOT) writeFileSync(SHOT, first);
+    await page.waitForTimeout(1200);
+    const second = await canvas.screenshot();
+    const com1 = await page.evaluate(() => window.__evoswim.com());
+    const steps1 = await page.evaluate(() => window.__evoswim.steps());
+
+    const a = stats(first);
+    const b = stats(second);
+    check(() => {
+      assert.ok(a.width >= 300 && a.height >= 200, `canvas ${a.width}x${a.height}`);
+      // Not blank: a gradient, fog, a grid and shaded capsules give many colours.
+      assert.ok(a.colours >= 40, `only ${a.colours} distinct colours: is the canvas drawn?`);
+      // The creature is on screen: warm pixels against the blue water.
+      assert.ok(a.warm >= a.pixels * 0.002, `only ${a.warm} of ${a.pixels} pixels look like the creature`);
+      assert.ok(b.warm >= b.pixels * 0.002, `only ${b.warm} of ${b.pixels} creature pixels in the second frame`);
+      const changed = changedPixels(a, b);
+      assert.ok(changed >= 50, `only ${changed} pixels changed in 1.2 s: is it moving?`);
+      // Simulated time tracks wall time: about 24 steps in 1.2 s at dt 0.05.
+      assert.ok(steps1 - steps0 >= 5, `only ${steps1 - steps0} steps in 1.2 s`);
+      assert.ok(com0.every(Number.isFinite) && com1.every(Number.isFinite), `com ${com0} → ${com1}`);
+      const moved = Math.hypot(com1[0] - com0[0], com1[1] - com0[1], com1[2] - com0[2]);
+      assert.ok(moved > 1e-6, `the centre of mass did not move (${com0} → ${com1})`);
+    });
+  });
+
+  it('pauses, plays and restarts from the keyboard', async () => {
+    const pause = page.getByRole('button', { name: 'Pause' });
+    await pause.focus();
+    await page.keyboard.press('Enter');
+    const play = page.getByRole('button', { name: 'Play' });
+    assert.equal(await play.getAttribute('aria-pressed'), 'true');
+    await page.waitForTimeout(300); // a request in flight may still land
+    const held = await page.evaluate(() => window.__evoswim.steps());
+    await page.waitForTimeout(700);
+    assert.equal(await page.evaluate(() => window.__evoswim.steps()), held, 'steps advanced while paused');
+
+    await play.focus();
+    await page.keyboard.press('Space');
+    await waitForSteps(held + 3, 10_000);
+
+    const before = await page.evaluate(() => window.__evoswim.steps());
+    await page.getByRole('button', { name: 'Restart' }).focus();
+    await page.keyboard.press('Enter');
+    await page.waitForFunction((b) => window.__evoswim.steps() < b, before, { timeout: 10_000 });
+    await waitForSteps(2, 10_000);
+    check(() => assert.deepEqual(unexpected(), []));
+  });
+
+  it('explains a bad reference.json in one line and swims a random creature instead', async () => {
+    const other = await context.newPage();
+    const errors = [];
+    other.on('pageerror', (err) => errors.push(err.message));
+    await other.route('**/creatures/reference.json', (route) =>
+      route.fulfill({ status: 200, contentType: 'application/json', body: '{"format": "not-a-genome"}' }),
+    );
+    try {
+      await other.goto(server.url, { waitUntil: 'load' });
+      await other.waitForFunction(() => (window.__evoswim?.steps() ?? 0) > 0, null, { timeout: 60_000 });
+      const error = other.getByTestId('error');
+      assert.equal(await error.isVisible(), true);
+      assert.equal(await error.getAttribute('role'), 'alert');
+      const text = (await error.textContent()) ?? '';
+      assert.match(text, /^creatures\/reference\.json: \S/);
+      assert.doesNotMatch(text, /\n/);
+      assert.match((await other.getByTestId('creature-note').textContent()) ?? '', /random creature/);
+      assert.deepEqual(errors, []);
+    } finally {
+      await other.close();
+    }
+  });
+});

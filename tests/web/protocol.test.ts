@@ -1,0 +1,42 @@
+import { describe, expect, it } from 'vitest';
+import { assertNever, errorText, transferables, type Message } from '../../web/src/shared/protocol';
+
+describe('protocol', () => {
+  it('transfers the poses buffer of a poses message', () => {
+    const poses = new Float32Array(14);
+    const msg: Message = { type: 'poses', poses, com: [0, 0, 0], time: 0, steps: 0, fitness: 0, distance: 0, blewUp: false };
+    expect(transferables(msg)).toEqual([poses.buffer]);
+  });
+
+  it('transfers both buffers of a loaded message, once each', () => {
+    const shapes = new Float32Array(4);
+    const poses = new Float32Array(14);
+    const msg: Message = { type: 'loaded', genome: '{}', shapes, centralBody: 0, bodyParts: 2, poses, com: [0, 0, 0] };
+    expect(transferables(msg)).toEqual([shapes.buffer, poses.buffer]);
+    const shared = new Float32Array(18);
+    const views: Message = { ...msg, shapes: shared.subarray(0, 4), poses: shared.subarray(4) };
+    expect(transferables(views)).toEqual([shared.buffer]);
+  });
+
+  it('transfers nothing for messages without arrays', () => {
+    const plain: Message[] = [
+      { type: 'load', genome: '{}', dt: 0.05 },
+      { type: 'load-random', seed: 1, dt: 0.05 },
+      { type: 'frame', steps: 3 },
+      { type: 'error', message: 'x' },
+    ];
+    for (const msg of plain) expect(transferables(msg)).toEqual([]);
+  });
+
+  it('throws on a message kind it does not know, naming it', () => {
+    const unknown = { type: 'explode' } as unknown as Message;
+    expect(() => transferables(unknown)).toThrow(/unknown message type "explode"/);
+    expect(() => assertNever(undefined as never)).toThrow(/unknown message type/);
+  });
+
+  it('turns anything thrown into one line', () => {
+    expect(errorText(new Error('genome: bad\n  at line 2'))).toBe('genome: bad at line 2');
+    expect(errorText('plain')).toBe('plain');
+    expect(errorText(new Error(''))).toBe('unknown error');
+  });
+});

@@ -1,0 +1,137 @@
+import { describe, expect, it } from 'vitest';
+import type { FromWorker, Vec3 } from '../../web/src/shared/protocol';
+import { MAX_STEPS_PER_FRAME, Session, type SwimmerLike } from '../../web/src/worker/session';
+
+/** A two-part swimmer that drifts along +x, and goes non-finite after `blowUpAt` steps. */
+class FakeSwimmer implements SwimmerLike {
+  readonly bodyParts = 2;
+  readonly centralBody = 1;
+  stepsDone = 0;
+  freed = false;
+  constructor(
+    readonly genome: string,
+    readonly dt: number,
+    readonly blowUpAt = Infinity,
+  ) {}
+  shapes(): Float32Array {
+    return new Float32Array([0.1, 0.5, 0.2, 0.4]);
+  }
+  step(n: number): boolean {
+    this.stepsDone += n;
+    return !this.blewUp();
+  }
+  blewUp(): boolean {
+    return this.stepsDone >= this.blowUpAt;
+  }
+  #x(): number {
+    return this.blewUp() ? Number.NaN : 0.01 * this.stepsDone;
+  }
+  poses(): Float32Array {
+    const x = this.#x();
+    return new Float32Array([x, 0, 0, 0, 0, 0, 1, x, 0, 1, 0, 0, 0, 1]);
+  }
+  com(): Vec3 {
+    return [this.#x(), 0, 0.5];
+  }
+  steps(): number {
+    return this.stepsDone;
+  }
+  time(): number {
+    return this.stepsDone * this.dt;
+  }
+  fitness(): number {
+    return this.blewUp() ? Number.NaN : this.#x();
+  }
+  free(): void {
+    if (this.freed) throw new Error('freed twice');
+    this.freed = true;
+  }
+}
+
+function session(blowUpAt = Infinity) {
+  const made: FakeSwimmer[] = [];
+  const s = new Session({
+    makeSwimmer: (genome, dt) => {
+      if (genome === 'bad') throw new Error('genome: bad');
+      const f = new FakeSwimmer(genome, dt, blowUpAt);
+      made.push(f);
+      return f;
+    },
+    randomGenome: (seed) => `random ${seed}`,
+  });
+  return { s, made };
+}
+
+function poses(reply: FromWorker | null) {
+  if (reply?.type !== 'poses') throw new Error(`expected poses, got ${JSON.stringify(reply)}`);
+  return reply;
+}
+
+describe('the worker session', () => {
+  it('loads, then answers each frame with the stepped state', () => {
+    const { s } = session();
+    const loaded = s.handle({ type: 'load', genome: 'g', dt: 0.05 });
+    expect(loaded).toMatchObject({ type: 'loaded', genome: 'g', bodyParts: 2, centralBody: 1 });
+    const p = poses(s.handle({ type: 'frame', steps: 3 }));
+    expect(p.steps).toBe(3);
+    expect(p.time).toBeCloseTo(0.15, 9);
+    expect(p.poses).toHaveLength(14);
+    expect(p.poses[0]).toBeCloseTo(0.03, 6);
+    expect(p.distance).toBeCloseTo(0.03, 6);
+    expect(p.blewUp).toBe(false);
+  });
+
+  it('caps the steps of one frame and ignores nonsense counts', () => {
+    const { s } = session();
+    s.handle({ type: 'load', genome: 'g', dt: 0.05 });
+    expect(poses(s.handle({ type: 'frame', steps: 1e9 })).steps).toBe(MAX_STEPS_PER_FRAME);
+    expect(poses(s.handle({ type: 'frame', steps: Number.NaN })).steps).toBe(MAX_STEPS_PER_FRAME);
+    expect(poses(s.handle({ type: 'frame', steps: -5 })).steps).toBe(MAX_STEPS_PER_FRAME);
+  });
+
+  it('sends a fresh array each frame, so transferring it cannot detach its own state', () => {
+    const { s } = session();
+    s.handle({ type: 'load', genome: 'g', dt: 0.05 });
+    const a = poses(s.handle({ type: 'frame', steps: 1 }));
+    const b = poses(s.handle({ type: 'frame', steps: 0 }));
+    expect(a.poses).not.toBe(b.poses);
+    expect(a.poses.buffer).not.toBe(b.poses.buffer);
+    expect(Array.from(b.poses)).toEqual(Array.from(a.poses));
+  });
+
+  it('never sends NaN after a blow-up: the last finite state, flagged', () => {
+    const { s } = session(5);
+    s.handle({ type: 'load', genome: 'g', dt: 0.05 });
+    const good = poses(s.handle({ type: 'frame', steps: 4 }));
+    expect(good.blewUp).toBe(false);
+    for (let i = 0; i < 3; i++) {
+      const p = poses(s.handle({ type: 'frame', steps: 2 }));
+      expect(p.blewUp).toBe(true);
+      expect(Array.from(p.poses)).toEqual(Array.from(good.poses));
+      expect(p.com).toEqual(good.com);
+      expect(p.poses.every(Number.isFinite)).toBe(true);
+      expect(Number.isFinite(p.fitness)).toBe(true);
+      expect(Number.isFinite(p.distance)).toBe(true);
+    }
+  });
+
+  it('frees the previous swimmer on every load, and on close', () => {
+    const { s, made } = session();
+    s.handle({ type: 'load', genome: 'a', dt: 0.05 });
+    s.handle({ type: 'load-random', seed: 7, dt: 0.05 });
+    expect(made.map((m) => [m.genome, m.freed])).toEqual([
+      ['a', true],
+      ['random 7', false],
+    ]);
+    s.close();
+    expect(made[1]?.freed).toBe(true);
+  });
+
+  it('throws on a bad genome and then has no creature to step', () => {
+    const { s, made } = session();
+    s.handle({ type: 'load', genome: 'a', dt: 0.05 });
+    expect(() => s.handle({ type: 'load', genome: 'bad', dt: 0.05 })).toThrow('genome: bad');
+    expect(made[0]?.freed).toBe(true);
+    expect(s.handle({ type: 'frame', steps: 1 })).toBeNull();
+  });
+});

@@ -1,0 +1,211 @@
+// The page: loads a creature, runs it in the simulation worker in real time and
+// draws it. The page owns the clock: once per animation frame it asks the worker
+// for the steps owed (one request in flight at a time) and draws the poses,
+// interpolated between the last two states.
+import { assertNever, errorText, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
+import { FixedStepClock } from './clock';
+import { SwimScene } from './scene';
+
+/** Simulated seconds per step, as in the paper and the CLI's default. */
+const DT = 0.05;
+/** At most this many steps per request: half a second of simulated time. */
+const MAX_STEPS_PER_FRAME = 10;
+const RANDOM_SEED = 1;
+const REFERENCE = 'creatures/reference.json';
+
+declare global {
+  interface Window {
+    /** A hook for the browser tests. */
+    __evoswim?: { steps(): number; com(): number[]; running(): boolean };
+  }
+}
+
+function element<T extends HTMLElement>(id: string): T {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`the page has no #${id}`);
+  return el as T;
+}
+
+const ui = {
+  canvas: element<HTMLCanvasElement>('scene'),
+  error: element<HTMLParagraphElement>('error'),
+  note: element<HTMLParagraphElement>('creature-note'),
+  status: element<HTMLParagraphElement>('status'),
+  pause: element<HTMLButtonElement>('pause'),
+  restart: element<HTMLButtonElement>('restart'),
+  time: element('time'),
+  steps: element('steps'),
+  distance: element('distance'),
+  fitness: element('fitness'),
+  bodyParts: element('body-parts'),
+  workers: element('workers'),
+};
+
+/** A number for the HUD: never NaN or Infinity on screen. */
+function fmt(x: number, digits: number): string {
+  return Number.isFinite(x) ? x.toFixed(digits) : '–';
+}
+
+function showError(message: string): void {
+  ui.error.textContent = message;
+  ui.error.hidden = message === '';
+}
+
+const scene = new SwimScene(ui.canvas);
+const clock = new FixedStepClock(DT, MAX_STEPS_PER_FRAME);
+const worker = new Worker(new URL('../worker/sim.worker.ts', import.meta.url), { type: 'module', name: 'sim' });
+ui.workers.textContent = '1';
+
+const state = {
+  /** The genome JSON being shown (what Restart reloads). */
+  genome: null as string | null,
+  /** Set while a load is on its way: `poses` of the previous creature are dropped. */
+  loading: true,
+  /** Whether the reference is being loaded (a failure then falls back to a random creature). */
+  loadingReference: false,
+  inFlight: false,
+  running: true,
+  blewUp: false,
+  prev: new Float32Array(0) as Float32Array,
+  curr: new Float32Array(0) as Float32Array,
+  com: [0, 0, 0] as Vec3,
+  steps: 0,
+};
+
+function send(msg: ToWorker): void {
+  worker.postMessage(msg);
+}
+
+function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' }): void {
+  state.loading = true;
+  state.inFlight = false;
+  state.blewUp = false;
+  state.steps = 0;
+  clock.reset();
+  ui.status.textContent = '';
+  send(msg);
+}
+
+function loadRandom(reason: string): void {
+  ui.note.textContent = `${reason}: showing a random creature (seed ${RANDOM_SEED}).`;
+  state.loadingReference = false;
+  beginLoad({ type: 'load-random', seed: RANDOM_SEED, dt: DT });
+}
+
+async function loadReference(): Promise<void> {
+  const url = new URL(REFERENCE, new URL(import.meta.env.BASE_URL, document.baseURI));
+  let text: string;
+  try {
+    const res = await fetch(url);
+    if (!res.ok) throw new Error(`HTTP ${res.status}`);
+    if ((res.headers.get('content-type') ?? '').includes('text/html')) throw new Error('not found');
+    text = await res.text();
+  } catch (e) {
+    loadRandom(`No ${REFERENCE} (${errorText(e)})`);
+    return;
+  }
+  ui.note.textContent = `Reference creature (${REFERENCE}).`;
+  state.loadingReference = true;
+  beginLoad({ type: 'load', genome: text, dt: DT });
+}
+
+function updateHud(time: number, steps: number, distance: number, fitness: number): void {
+  ui.time.textContent = fmt(time, 1);
+  ui.steps.textContent = String(steps);
+  ui.distance.textContent = fmt(distance, 2);
+  ui.fitness.textContent = fmt(fitness, 2);
+}
+
+function onMessage(msg: FromWorker): void {
+  switch (msg.type) {
+    case 'loaded':
+      state.loading = false;
+      state.loadingReference = false;
+      state.genome = msg.genome;
+      state.prev = msg.poses;
+      state.curr = msg.poses;
+      state.com = msg.com;
+      scene.setCreature(msg.shapes, msg.centralBody, msg.poses, msg.com);
+      ui.bodyParts.textContent = String(msg.bodyParts);
+      updateHud(0, 0, 0, 0);
+      ui.pause.disabled = false;
+      ui.restart.disabled = false;
+      return;
+    case 'poses':
+      if (state.loading) return; // the previous creature's, answered before the load
+      state.inFlight = false;
+      state.prev = state.curr;
+      state.curr = msg.poses;
+      state.com = msg.com;
+      state.steps = msg.steps;
+      updateHud(msg.time, msg.steps, msg.distance, msg.fitness);
+      if (msg.blewUp && !state.blewUp) {
+        state.blewUp = true;
+        state.prev = state.curr;
+        ui.status.textContent = `The simulation blew up at t = ${fmt(msg.time, 2)} s (step ${msg.steps}); press Restart.`;
+      }
+      return;
+    case 'error':
+      state.inFlight = false;
+      if (state.loadingReference) {
+        showError(`${REFERENCE}: ${msg.message}`);
+        loadRandom(`Could not load ${REFERENCE}`);
+      } else {
+        showError(msg.message);
+        // A failed step: hold still rather than fail again every frame (Play retries).
+        if (!state.loading) setRunning(false);
+      }
+      return;
+    default:
+      assertNever(msg);
+  }
+}
+
+worker.onmessage = (event: MessageEvent<FromWorker>) => onMessage(event.data);
+worker.onerror = (event) => {
+  event.preventDefault();
+  showError(`The simulation worker failed: ${event.message || 'could not start'}`);
+};
+worker.onmessageerror = () => showError('The simulation worker sent a message that could not be read');
+
+function setRunning(running: boolean): void {
+  state.running = running;
+  ui.pause.textContent = running ? 'Pause' : 'Play';
+  ui.pause.setAttribute('aria-pressed', String(!running));
+}
+
+ui.pause.addEventListener('click', () => setRunning(!state.running));
+ui.restart.addEventListener('click', () => {
+  if (state.genome === null) return;
+  showError('');
+  beginLoad({ type: 'load', genome: state.genome, dt: DT });
+});
+
+let last = performance.now();
+function animate(now: number): void {
+  const seconds = (now - last) / 1000;
+  last = now;
+  if (state.running && !state.loading && !state.blewUp) {
+    clock.tick(seconds);
+    if (!state.inFlight) {
+      const steps = clock.take();
+      if (steps > 0) {
+        state.inFlight = true;
+        send({ type: 'frame', steps });
+      }
+    }
+  }
+  scene.showPoses(state.prev, state.curr, state.blewUp ? 1 : clock.alpha());
+  scene.follow(state.com, seconds);
+  scene.render();
+  requestAnimationFrame(animate);
+}
+requestAnimationFrame(animate);
+
+window.__evoswim = {
+  steps: () => state.steps,
+  com: () => [...state.com],
+  running: () => state.running,
+};
+
+void loadReference();
