@@ -10,6 +10,7 @@ pub mod drag;
 pub mod error;
 pub mod files;
 pub mod fitness;
+pub mod ga;
 pub mod genotype;
 pub mod mass;
 pub mod random;

@@ -40,7 +40,10 @@ fn assert_refused(out: &Output, needle: &str) {
 }
 
 fn valid_genome() -> serde_json::Value {
-    let p = tmp("valid.json");
+    // A file of its own per call: tests run in parallel.
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let p = tmp(&format!("valid-{k}.json"));
     let out = run(&["random", "--seed", "5", "--out", p.to_str().unwrap()]);
     assert!(out.status.success());
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
@@ -322,4 +325,87 @@ fn bad_arguments_are_refused() {
     ] {
         assert_refused(&run(&args), needle);
     }
+}
+
+#[test]
+fn evolve_gives_the_same_best_genome_with_one_and_two_threads() {
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = tmp(&format!("evolved-{threads}.json"));
+        let o = run(&[
+            "evolve",
+            "--seed",
+            "9",
+            "--population",
+            "12",
+            "--generations",
+            "4",
+            "--steps",
+            "100",
+            "--threads",
+            threads,
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(o.stderr.is_empty(), "--quiet prints nothing");
+        let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for k in [
+            "best_fitness",
+            "distance",
+            "generations",
+            "evaluations",
+            "seconds",
+            "history",
+        ] {
+            assert!(r.get(k).is_some(), "evolve lacks {k}");
+        }
+        assert_eq!(r["history"].as_array().unwrap().len(), 4);
+        for h in r["history"].as_array().unwrap() {
+            for k in ["generation", "best", "mean"] {
+                assert!(h.get(k).is_some());
+            }
+        }
+        let genome = std::fs::read_to_string(&out).unwrap();
+        let g = sim_core::genotype::Genotype::from_json(&genome).unwrap();
+        assert_eq!(g.provenance.as_ref().unwrap()["seed"], 9);
+        outs.push((
+            r["history"].clone(),
+            r["best_fitness"].clone(),
+            g.nodes,
+            g.edges,
+        ));
+    }
+    assert_eq!(outs[0], outs[1]);
+}
+
+#[test]
+fn evolve_refuses_bad_settings() {
+    assert_refused(&run(&["evolve", "--out", "/tmp/x.json"]), "--seed");
+    assert_refused(&run(&["evolve", "--seed", "1"]), "--out");
+    assert_refused(
+        &run(&[
+            "evolve",
+            "--seed",
+            "1",
+            "--out",
+            "/tmp/x.json",
+            "--population",
+            "1",
+        ]),
+        "--population",
+    );
+    assert_refused(
+        &run(&[
+            "evolve",
+            "--seed",
+            "1",
+            "--out",
+            "/tmp/x.json",
+            "--threads",
+            "0",
+        ]),
+        "--threads",
+    );
 }

@@ -106,3 +106,121 @@ impl Swimmer {
         self.0.fitness()
     }
 }
+
+use sim_core::ga::evaluation::{evaluate, EvalSettings, Scored};
+use sim_core::ga::stage1::{EvolveSettings, Stage1};
+
+/// One stage-1 evaluation, for a pool worker: the genome JSON in, the evaluation
+/// JSON (`{fitness, distance, steps, outcome}`) out. `cull` is the interim cull's
+/// threshold from `Evolution.cull_threshold()`, or undefined.
+#[wasm_bindgen]
+pub fn evaluate_json(
+    genome_json: &str,
+    steps: u32,
+    dt: f32,
+    cull: Option<f64>,
+) -> Result<String, JsError> {
+    let genotype = Genotype::from_json(genome_json).map_err(err)?;
+    sim_core::swim::check_steps(steps).map_err(err)?;
+    sim_core::world::check_dt(dt).map_err(err)?;
+    let e = evaluate(&genotype, &EvalSettings { steps, dt }, cull);
+    Ok(serde_json::to_string(&e).expect("evaluation serialises"))
+}
+
+/// Stage 1's genetic algorithm, ask/tell, for the coordinator worker. Call `free()`.
+#[wasm_bindgen]
+pub struct Evolution(Stage1);
+
+#[wasm_bindgen]
+impl Evolution {
+    /// `settings_json`: `EvolveSettings` as JSON; missing fields take the paper's values.
+    #[wasm_bindgen(constructor)]
+    pub fn new(settings_json: &str) -> Result<Evolution, JsError> {
+        let settings: EvolveSettings = sim_core::error::parse_json(settings_json).map_err(err)?;
+        Stage1::new(settings).map(Evolution).map_err(err)
+    }
+
+    /// Restores a state saved by `state_json`.
+    pub fn from_state(state_json: &str) -> Result<Evolution, JsError> {
+        Stage1::from_json(state_json).map(Evolution).map_err(err)
+    }
+
+    /// The whole state, to save after every generation.
+    pub fn state_json(&self) -> String {
+        self.0.to_json()
+    }
+
+    /// `[{"index": i, "genome": "<genome JSON>"}]`: what is left to evaluate in this generation.
+    pub fn ask_json(&self) -> String {
+        let asked: Vec<serde_json::Value> = self
+            .0
+            .ask()
+            .into_iter()
+            .map(|(i, g)| serde_json::json!({ "index": i, "genome": g.to_json() }))
+            .collect();
+        serde_json::to_string(&asked).expect("serialises")
+    }
+
+    /// The interim cull's threshold for this generation's evaluations.
+    pub fn cull_threshold(&self) -> Option<f64> {
+        self.0.cull_threshold()
+    }
+
+    /// `[{"index": i, "evaluation": {...}}]`. Returns true when a generation ended.
+    pub fn tell_json(&mut self, results_json: &str) -> Result<bool, JsError> {
+        let told: Vec<Scored> = sim_core::error::parse_json(results_json).map_err(err)?;
+        self.0
+            .tell(told.into_iter().map(|t| (t.index, t.evaluation)).collect())
+            .map_err(err)
+    }
+
+    /// The generation being evaluated (0-based).
+    pub fn generation(&self) -> u32 {
+        self.0.generation
+    }
+
+    pub fn generations(&self) -> u32 {
+        self.0.settings.generations
+    }
+
+    pub fn population(&self) -> u32 {
+        self.0.settings.population as u32
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.0.is_done()
+    }
+
+    /// `[{generation, best, mean, complete, culled, blew_up, evaluated}]`.
+    pub fn history_json(&self) -> String {
+        serde_json::to_string(&self.0.history).expect("serialises")
+    }
+
+    /// The settings in force, as JSON.
+    pub fn settings_json(&self) -> String {
+        serde_json::to_string(&self.0.settings).expect("serialises")
+    }
+
+    /// The best creature so far as genome JSON with provenance, or undefined.
+    pub fn champion_genome_json(&self) -> Option<String> {
+        let c = self.0.champion.as_ref()?;
+        let mut g = c.genotype.clone();
+        g.provenance = Some(serde_json::json!({
+            "made_by": "evoswim page, stage 1",
+            "seed": self.0.settings.seed,
+            "settings": self.0.settings,
+            "fitness": c.evaluation.fitness,
+            "distance": c.evaluation.distance,
+            "generation": c.generation,
+        }));
+        Some(g.to_json())
+    }
+
+    /// The best creature's evaluation, `{fitness, distance, steps, outcome}`, or undefined.
+    pub fn champion_evaluation_json(&self) -> Option<String> {
+        self.0
+            .champion
+            .as_ref()
+            .map(|c| serde_json::to_string(&c.evaluation).expect("serialises"))
+    }
+}

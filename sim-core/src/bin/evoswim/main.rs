@@ -3,6 +3,7 @@
 //! One JSON object on stdout; progress on stderr; exit 0 on success, 2 on bad input
 //! with one `error:` line naming the file or flag and the field.
 mod args;
+mod progress;
 
 use args::{Args, Fail};
 use sim_core::drag::{DragCoefficients, DragForm};
@@ -14,7 +15,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: evoswim <random|drag|swim|bench> [options]  (see README.md)";
+const USAGE: &str = "usage: evoswim <random|drag|swim|evolve|bench> [options]  (see README.md)";
 
 enum Failure {
     /// Bad input: exit 2.
@@ -57,6 +58,7 @@ fn run(raw: &[String]) -> Result<String, Failure> {
         "drag" => cmd_drag(rest),
         "swim" => cmd_swim(rest),
         "bench" => cmd_bench(rest),
+        "evolve" => cmd_evolve(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             std::process::exit(0)
@@ -242,4 +244,118 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
         "dofs": ph.dofs(),
         "threads": threads,
     })))
+}
+
+/// Stage 1: evolves straight swimmers, evaluating each generation in parallel.
+fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
+    use rayon::prelude::*;
+    use sim_core::ga::evaluation::evaluate;
+    use sim_core::ga::stage1::{EvolveSettings, Stage1};
+    let a = Args::parse(
+        raw,
+        &[
+            "--seed",
+            "--population",
+            "--generations",
+            "--steps",
+            "--threads",
+            "--out",
+            "--dt",
+        ],
+        &["--quiet", "--phase-shift", "--no-cull"],
+    )?;
+    if a.get("--seed").is_none() {
+        return Err(Failure::Input("--seed: required".into()));
+    }
+    let out = a.required("--out")?.to_string();
+    let defaults = EvolveSettings::default();
+    let settings = EvolveSettings {
+        seed: a.u64_or("--seed", 0)?,
+        population: a.u32_in("--population", 100, 2, 10_000)? as usize,
+        generations: a.u32_in("--generations", 100, 1, 100_000)?,
+        steps: a.u32_in("--steps", 500, 1, MAX_STEPS)?,
+        dt: a.f32_in("--dt", 0.05, 1e-4, 0.2)?,
+        phase_shift: a.has("--phase-shift"),
+        interim_cull: !a.has("--no-cull"),
+        ..defaults
+    };
+    let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
+    let eval = settings.eval();
+    let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
+    let start = std::time::Instant::now();
+    while !run.is_done() {
+        let cull = run.cull_threshold();
+        let asked = run.ask();
+        let results: Vec<_> = pool.install(|| {
+            asked
+                .par_iter()
+                .map(|(i, g)| (*i, evaluate(g, &eval, cull)))
+                .collect()
+        });
+        run.tell(results)
+            .map_err(|e| Failure::Internal(e.to_string()))?;
+        if let Some(h) = run.history.last() {
+            bar.generation(h.generation + 1, h.best, h.mean);
+        }
+    }
+    bar.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    let champion = run.champion.clone().expect("a finished run has a champion");
+    let ph = sim_core::development::develop(&champion.genotype);
+    let mut best = champion.genotype.clone();
+    let made_by = format!(
+        "evoswim evolve --seed {} --population {} --generations {} --steps {}{}{}",
+        settings.seed,
+        settings.population,
+        settings.generations,
+        settings.steps,
+        if settings.phase_shift {
+            " --phase-shift"
+        } else {
+            ""
+        },
+        if settings.interim_cull {
+            ""
+        } else {
+            " --no-cull"
+        },
+    );
+    best.provenance = Some(serde_json::json!({
+        "made_by": made_by,
+        "seed": settings.seed,
+        "settings": settings,
+        "fitness": champion.evaluation.fitness,
+        "distance": champion.evaluation.distance,
+        "generation": champion.generation,
+    }));
+    write_file(&out, &(best.to_json() + "\n"))?;
+    let time = champion.evaluation.steps as f64 * settings.dt as f64;
+    Ok(to_json(serde_json::json!({
+        "out": out,
+        "best_fitness": champion.evaluation.fitness,
+        "distance": champion.evaluation.distance,
+        "best_generation": champion.generation,
+        "body_length": ph.body_length,
+        "body_parts": ph.parts.len(),
+        "dofs": ph.dofs(),
+        "body_lengths_per_second": champion.evaluation.distance / time / ph.body_length as f64,
+        "generations": settings.generations,
+        "population": settings.population,
+        "steps": settings.steps,
+        "seed": settings.seed,
+        "threads": threads,
+        "evaluations": run.total_evaluations,
+        "seconds": seconds,
+        "evaluations_per_second": run.total_evaluations as f64 / seconds,
+        "history": run.history,
+    })))
+}
+
+fn default_threads() -> u32 {
+    std::thread::available_parallelism().map_or(1, |n| n.get() as u32)
 }

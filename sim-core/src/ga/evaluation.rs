@@ -1,0 +1,109 @@
+//! One evaluation of stage 1: equation 10 over a fixed number of steps, cut short by
+//! a blow-up or by the interim cull.
+//!
+//! The interim cull (section 6): "after a quarter of the total evaluation period ...
+//! removing individuals whose fitness is less than one fifth of that of the least fit
+//! creature of the previous generation". Read like with like: equation 10 grows about
+//! linearly with time, so the least fit complete run of the previous generation is
+//! scaled to a quarter run, and a creature below a fifth of that at the quarter mark
+//! is stopped: threshold = 0.25 * 0.2 * f_least. Only when f_least > 0: a fifth of a
+//! negative fitness lies above it, which would cull better creatures than the least.
+use crate::genotype::Genotype;
+use crate::world::{Swimmer, WorldSettings};
+use serde::{Deserialize, Serialize};
+
+/// How an evaluation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    Complete,
+    /// Stopped at the quarter mark by the interim cull.
+    Culled,
+    /// A part passed 1000 m/s or a value turned non-finite.
+    BlewUp,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Equation 10 at the end of the run (or when it was cut short). Always finite.
+    pub fitness: f64,
+    pub distance: f64,
+    pub steps: u32,
+    pub outcome: Outcome,
+}
+
+impl Evaluation {
+    pub fn complete(&self) -> bool {
+        self.outcome == Outcome::Complete
+    }
+
+    /// Fitness of a complete run, `None` for one cut short.
+    pub fn complete_fitness(&self) -> Option<f64> {
+        self.complete().then_some(self.fitness)
+    }
+
+    /// Orders evaluations best first: every complete run above every cut-short one,
+    /// then by fitness.
+    pub fn better_than(&self, other: &Evaluation) -> bool {
+        (self.complete(), self.fitness) > (other.complete(), other.fitness)
+    }
+}
+
+/// An evaluation of individual `index` of the current generation, as it crosses a
+/// worker boundary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scored {
+    pub index: usize,
+    pub evaluation: Evaluation,
+}
+
+/// What every evaluation of a run shares.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalSettings {
+    pub steps: u32,
+    pub dt: f32,
+}
+
+impl EvalSettings {
+    pub fn world(&self) -> WorldSettings {
+        WorldSettings {
+            dt: self.dt,
+            ..Default::default()
+        }
+    }
+}
+
+/// The interim cull's threshold for a generation, from the previous one's least fit
+/// complete run (see the module doc).
+pub fn cull_threshold(previous_least: Option<f64>) -> Option<f64> {
+    previous_least.filter(|f| *f > 0.0).map(|f| 0.25 * 0.2 * f)
+}
+
+/// Evaluates one genotype. Pure: the same inputs give the same result on any thread.
+pub fn evaluate(g: &Genotype, settings: &EvalSettings, cull: Option<f64>) -> Evaluation {
+    let mut s = Swimmer::new(g, &settings.world());
+    let quarter = settings.steps / 4;
+    let mut outcome = Outcome::Complete;
+    for step in 1..=settings.steps {
+        if s.step().is_err() {
+            outcome = Outcome::BlewUp;
+            break;
+        }
+        if step == quarter {
+            if let Some(t) = cull {
+                if (s.fitness() as f64) < t {
+                    outcome = Outcome::Culled;
+                    break;
+                }
+            }
+        }
+    }
+    let f = s.straight_fitness();
+    let fitness = f.value(s.com());
+    Evaluation {
+        fitness: if fitness.is_finite() { fitness } else { 0.0 },
+        distance: f.distance(s.com()),
+        steps: s.steps_done(),
+        outcome,
+    }
+}
