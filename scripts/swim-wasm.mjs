@@ -3,30 +3,11 @@
 //   npm run --silent swim:wasm -- --creature FILE [--steps 500] [--dt 0.05]
 // Prints the JSON swim_json returns, exactly, plus a newline: the same bytes as the
 // native CLI. Bad input: one line `error: <file or flag>: <message>` on stderr, exit 2.
-import { readFileSync, statSync } from 'node:fs';
 import { UsageError, oneLine, parseDt, parseFlags, parseSteps } from './lib/args.mjs';
 import { loadPkg } from './lib/wasm-node.mjs';
+import { readCreature } from './lib/files.mjs';
 
-const MAX_FILE_BYTES = 1024 * 1024;
 const USAGE = 'usage: npm run --silent swim:wasm -- --creature FILE [--steps N] [--dt X] [--quiet]\n';
-
-function readCreature(file) {
-  let size;
-  try {
-    const st = statSync(file);
-    if (!st.isFile()) throw new UsageError(file, 'not a file');
-    size = st.size;
-  } catch (e) {
-    if (e instanceof UsageError) throw e;
-    throw new UsageError(file, `cannot open: ${e.code === 'ENOENT' ? 'no such file' : e.message}`);
-  }
-  if (size > MAX_FILE_BYTES) throw new UsageError(file, `file is ${size} bytes, over the 1 MiB limit`);
-  try {
-    return readFileSync(file, 'utf8');
-  } catch (e) {
-    throw new UsageError(file, e.message);
-  }
-}
 
 async function main(argv) {
   if (argv.includes('--help') || argv.includes('-h')) {

@@ -78,15 +78,26 @@ impl DragCoefficients {
 }
 
 /// Drag force and torque (local axes) to apply as constant values over a step of
-/// `dt`, for a body of mass `mass` and principal inertia `inertia` (local axes).
+/// `dt`, for a part of mass `mass` and principal inertia `inertia` (local axes)
+/// in a body of `parts` parts.
 ///
 /// Naive explicit quadratic drag overshoots: with `x = c |v| dt / m > 1` the velocity
-/// reverses in one step, and it diverges at dt 0.05 for light parts. Here each
-/// quadratic term is integrated exactly for a body alone in the water: along a
-/// fixed direction `dv/dt = -(c/m)|v| v` gives `v(dt) = v / (1 + x)`, so the applied
-/// force is the raw one divided by `1 + x`. The factor lies in (0, 1]: the speed
-/// falls but the velocity never reverses within a step. Joined to other parts the
-/// body's effective inertia only grows, which keeps the factor on the safe side.
+/// reverses in one step, and it diverges at dt 0.05 for light parts. Each quadratic
+/// term is therefore divided by `1 + parts * x`:
+/// - for a lone part (`parts` = 1) that is the exact step of `dv/dt = -(c/m)|v| v`
+///   along a fixed direction, `v(dt) = v / (1 + x)`: the speed falls, the velocity
+///   never reverses;
+/// - in an articulated body the parts' drags act together on the body's modes. The
+///   explicit update `v+ = v - dt M^-1 D v` (D the drag's damping in the body's
+///   coordinates) cannot overshoot in any mode if `dt lambda_max(M^-1 D) <= 1`, and
+///   `lambda_max <= sum of c_i / m_i` (joined to others a part's effective inverse
+///   mass only shrinks). Dividing by `1 + parts * x_i` makes each term below
+///   `1 / (parts dt)`, so the sum stays below `1 / dt`. Measured on an evolved
+///   9-part swimmer: with the lone-part factor it swam 34 m in 500 steps at dt 0.05
+///   but 7 m at dt 0.01 (the GA had bred for the overshoot); with this one, 6.6 m
+///   and 7.0 m.
+///
+/// As dt goes to 0 the factor goes to 1: the drag is equations 2 to 9 unchanged.
 pub fn limited_drag(
     coef: &DragCoefficients,
     v: Vec3,
@@ -94,13 +105,15 @@ pub fn limited_drag(
     mass: f32,
     inertia: Vec3,
     dt: f32,
+    parts: usize,
 ) -> (Vec3, Vec3) {
+    let share = parts.max(1) as f32;
     let (force, torque) = coef.raw(v, w);
     let c = coef.linear_coefficient(v);
     let x = c * v.length() * dt / mass;
-    let force = force / (1.0 + x);
+    let force = force / (1.0 + share * x);
     let xa = coef.angular * w.abs() * dt / inertia;
-    let torque = torque / (Vec3::ONE + xa);
+    let torque = torque / (Vec3::ONE + share * xa);
     (force, torque)
 }
 
@@ -188,7 +201,7 @@ mod tests {
             let mut v = Vec3::new(30.0, -10.0, 5.0);
             let mut w = Vec3::new(50.0, -20.0, 80.0);
             for _ in 0..50 {
-                let (f, t) = limited_drag(&c, v, w, m, inertia, dt);
+                let (f, t) = limited_drag(&c, v, w, m, inertia, dt, 1);
                 let nv = v + f / m * dt;
                 let nw = w + t / inertia * dt;
                 assert!(nv.dot(v) > 0.0 && nv.length() < v.length(), "dt {dt}");

@@ -46,6 +46,12 @@ pub struct WorldSettings {
     pub motors: bool,
     /// Joint limits as rapier constraints (the motors keep targets within them anyway).
     pub joint_limits: bool,
+    /// Enforce the momentum laws after each step (see `conserve_momentum`). Off only
+    /// to measure what rapier does on its own.
+    pub conserve_momentum: bool,
+    /// Mass of a virtual link between two hinges of one joint, as a fraction of the
+    /// child's.
+    pub virtual_link_mass: f32,
 }
 
 impl Default for WorldSettings {
@@ -57,6 +63,8 @@ impl Default for WorldSettings {
             water: true,
             motors: true,
             joint_limits: true,
+            conserve_momentum: true,
+            virtual_link_mass: VIRTUAL_LINK_MASS,
         }
     }
 }
@@ -215,7 +223,7 @@ impl Swimmer {
                 let (next_body, next_frame) = if last {
                     (parts[i].body, pose(joint.child_anchor, Quat::IDENTITY))
                 } else {
-                    let m = p.mass * VIRTUAL_LINK_MASS;
+                    let m = p.mass * settings.virtual_link_mass;
                     let inertia = Vec3::splat(0.4 * m * p.radius * p.radius);
                     let rb = RigidBodyBuilder::dynamic()
                         .pose(pose(joint_pos, p.rotation))
@@ -367,6 +375,7 @@ impl Swimmer {
         let com = self.com;
         let mut total = Vec3::ZERO;
         let mut moment = Vec3::ZERO;
+        let parts = self.parts.len();
         for p in &self.parts {
             let rb = &mut self.bodies[p.body];
             rb.reset_forces(false);
@@ -378,7 +387,7 @@ impl Swimmer {
             let inv = q.inverse();
             let v = inv * rb.linvel();
             let w = inv * rb.angvel();
-            let (f, t) = limited_drag(&p.drag, v, w, p.mass, p.inertia, dt);
+            let (f, t) = limited_drag(&p.drag, v, w, p.mass, p.inertia, dt, parts);
             let f = q * f;
             let t = q * t;
             total += f;
@@ -434,6 +443,9 @@ impl Swimmer {
     /// centre of mass that restores the angular momentum. Joint motion is untouched.
     fn conserve_momentum(&mut self, before: Momentum, force: Vec3, torque: Vec3) {
         let Some(handle) = self.multibody else { return };
+        if !self.settings.conserve_momentum {
+            return;
+        }
         let dt = self.settings.dt;
         let want_v = before.velocity + force * (dt / self.total_mass);
         let want_x = before.com + want_v * dt;

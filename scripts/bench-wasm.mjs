@@ -1,0 +1,57 @@
+#!/usr/bin/env node
+// The `bench` command for the WebAssembly build under Node (contract):
+//   npm run --silent bench -- [--creature FILE] [--evals N] [--steps N]
+// Times whole evaluations (500 steps, dt 0.05) of one creature, each in a fresh
+// world, after a warm-up (fresh instances run slower at first), and prints the
+// `evoswim bench` fields as one JSON object on the last line of stdout.
+import { UsageError, oneLine, parseFlags, parseSteps } from './lib/args.mjs';
+import { readCreature } from './lib/files.mjs';
+import { loadPkg } from './lib/wasm-node.mjs';
+
+async function main(argv) {
+  const flags = parseFlags(argv, ['--creature', '--evals', '--steps', '--threads'], ['--quiet']);
+  const file = flags.get('--creature') ?? 'public/creatures/reference.json';
+  const evals = flags.has('--evals') ? parseSteps(flags.get('--evals'), '--evals') : 20;
+  const steps = flags.has('--steps') ? parseSteps(flags.get('--steps')) : 500;
+  if (flags.has('--threads') && flags.get('--threads') !== '1') {
+    throw new UsageError('--threads', 'Node runs the wasm build on one thread; use the page for workers');
+  }
+  const text = readCreature(file);
+  const pkg = await loadPkg();
+  let report;
+  try {
+    report = JSON.parse(pkg.swim_json(text, steps, 0.05));
+  } catch (e) {
+    throw new UsageError(file, e instanceof Error ? e.message : String(e));
+  }
+  for (let i = 0; i < 5; i++) pkg.swim_json(text, steps, 0.05);
+  const start = performance.now();
+  for (let i = 0; i < evals; i++) pkg.swim_json(text, steps, 0.05);
+  const seconds = (performance.now() - start) / 1000;
+  const totalSteps = evals * report.steps;
+  process.stdout.write(
+    `${JSON.stringify({
+      creature: file,
+      build: 'wasm (node)',
+      micros_per_step: (seconds * 1e6) / totalSteps,
+      steps_per_second: totalSteps / seconds,
+      evals_per_second: evals / seconds,
+      evals,
+      steps: report.steps,
+      seconds,
+      body_parts: report.body_parts,
+      dofs: report.dofs,
+      threads: 1,
+    })}\n`,
+  );
+}
+
+main(process.argv.slice(2)).catch((e) => {
+  if (e instanceof UsageError) {
+    process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
+    process.exitCode = 2;
+  } else {
+    process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
+    process.exitCode = 1;
+  }
+});
