@@ -2,27 +2,16 @@
 // creature, the canvas is drawn with the creature visible, and it moves.
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { existsSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
+import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 
 const DIST = fileURLToPath(new URL('../../dist/', import.meta.url));
 const SHOT = process.env.EVOSWIM_SHOT; // save the first screenshot here, to look at
-
-function chromiumPath() {
-  if (process.env.CHROMIUM_PATH) return process.env.CHROMIUM_PATH;
-  try {
-    return execFileSync('sh', ['-c', 'command -v chromium || command -v chromium-browser'], { encoding: 'utf8' }).trim();
-  } catch {
-    throw new Error('chromium not found: run `node scripts/setup.mjs --browser` (or set CHROMIUM_PATH)');
-  }
-}
 
 /** Pixel statistics of a PNG screenshot. */
 function stats(png) {
@@ -52,32 +41,16 @@ function changedPixels(a, b) {
 
 describe('the page in Chromium', () => {
   let server;
+  let browser;
   let context;
   let page;
-  let profile;
   const problems = [];
 
   before(async () => {
     assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}index.html is missing: run \`npx vite build\` first`);
     server = await serve(DIST);
-    profile = mkdtempSync(join(tmpdir(), 'evoswim-chromium-'));
-    context = await chromium.launchPersistentContext(profile, {
-      executablePath: chromiumPath(),
-      headless: true,
-      viewport: { width: 960, height: 640 },
-      args: [
-        '--no-sandbox',
-        '--disable-gpu',
-        '--disable-quic',
-        '--no-first-run',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--disable-sync',
-        '--use-angle=swiftshader',
-        '--enable-unsafe-swiftshader',
-      ],
-    });
-    page = context.pages()[0] ?? (await context.newPage());
+    browser = await launch();
+    ({ context, page } = browser);
     page.on('console', (msg) => {
       // Warnings are SwiftShader's noise ("GPU stall due to ReadPixels"); errors count.
       if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
@@ -88,9 +61,8 @@ describe('the page in Chromium', () => {
   });
 
   after(async () => {
-    await context?.close().catch(() => {});
+    await browser?.close();
     await server?.close();
-    if (profile) rmSync(profile, { recursive: true, force: true });
   });
 
   /** Asserts, and on failure shows what the page said. */
@@ -125,7 +97,10 @@ describe('the page in Chromium', () => {
     const error = page.getByTestId('error');
     check(() => assert.deepEqual(unexpected(), []));
     assert.equal(await error.isHidden(), true, `error shown: ${await error.textContent()}`);
-    assert.equal((await page.getByTestId('workers').textContent())?.trim(), '1');
+    // Evaluation workers for stage 1: one per core, at least one.
+    const workers = Number((await page.getByTestId('workers').textContent())?.trim());
+    const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+    assert.equal(workers, Math.max(1, Math.min(16, cores)));
     const parts = Number(await page.getByTestId('body-parts').textContent());
     assert.ok(parts >= 3 && parts <= 10, `body parts ${parts}`);
     const note = (await page.getByTestId('creature-note').textContent()) ?? '';
@@ -166,10 +141,10 @@ describe('the page in Chromium', () => {
   });
 
   it('pauses, plays and restarts from the keyboard', async () => {
-    const pause = page.getByRole('button', { name: 'Pause' });
+    const pause = page.getByRole('button', { name: 'Pause', exact: true });
     await pause.focus();
     await page.keyboard.press('Enter');
-    const play = page.getByRole('button', { name: 'Play' });
+    const play = page.getByRole('button', { name: 'Play', exact: true });
     assert.equal(await play.getAttribute('aria-pressed'), 'true');
     await page.waitForTimeout(300); // a request in flight may still land
     const held = await page.evaluate(() => window.__evoswim.steps());
@@ -181,7 +156,7 @@ describe('the page in Chromium', () => {
     await waitForSteps(held + 3, 10_000);
 
     const before = await page.evaluate(() => window.__evoswim.steps());
-    await page.getByRole('button', { name: 'Restart' }).focus();
+    await page.getByRole('button', { name: 'Restart', exact: true }).focus();
     await page.keyboard.press('Enter');
     await page.waitForFunction((b) => window.__evoswim.steps() < b, before, { timeout: 10_000 });
     await waitForSteps(2, 10_000);

@@ -19,10 +19,14 @@ const TYPES = {
 
 /**
  * Serves `root` at `http://127.0.0.1:<free port><mount>`; resolves to
- * `{ url, close(), requests }` where `requests` lists `[status, path]`.
+ * `{ url, close(), requests, block(regexp | null) }` where `requests` lists
+ * `[status, path]` and `block` makes paths that match answer 404 (to test a
+ * file that fails to load where the browser's routing does not reach, such as
+ * a worker started by a worker).
  */
 export function serve(root, mount = '/evoswim/') {
   const requests = [];
+  let blocked = null;
   const server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
     const reply = (status, body = '') => {
@@ -30,6 +34,7 @@ export function serve(root, mount = '/evoswim/') {
       res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8' });
       res.end(body);
     };
+    if (blocked?.test(path)) return reply(404, 'blocked by the test');
     if (path === mount.slice(0, -1)) {
       requests.push([301, path]);
       res.writeHead(301, { location: mount });
@@ -63,6 +68,9 @@ export function serve(root, mount = '/evoswim/') {
       resolve({
         url: `http://127.0.0.1:${port}${mount}`,
         requests,
+        block: (re) => {
+          blocked = re;
+        },
         close: () =>
           new Promise((done) => {
             server.closeAllConnections?.();

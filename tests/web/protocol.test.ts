@@ -24,6 +24,16 @@ describe('protocol', () => {
       { type: 'load-random', seed: 1, dt: 0.05 },
       { type: 'frame', steps: 3 },
       { type: 'error', message: 'x' },
+      { type: 'evolve-start', settings: { seed: 1, population: 10, generations: 2, steps: 60, phase_shift: false }, workers: 2 },
+      { type: 'evolve-resume', state: '{}', workers: 1 },
+      { type: 'evolve-pause' },
+      { type: 'evolve-continue' },
+      { type: 'evolve-progress', run: 1, phase: 'running', generation: 0, evaluated: 1, toEvaluate: 10, workers: 2 },
+      { type: 'evolve-error', during: 'worker', message: 'x', workers: 1 },
+      { type: 'eval-batch', batch: 1, steps: 60, dt: 0.05, cull: null, items: [{ index: 0, genome: '{}' }] },
+      { type: 'eval-ready' },
+      { type: 'eval-results', batch: 1, results: [{ index: 0, evaluation: '{}' }] },
+      { type: 'eval-error', batch: null, message: 'x' },
     ];
     for (const msg of plain) expect(transferables(msg)).toEqual([]);
   });

@@ -110,3 +110,123 @@ export class Swimmer {
     this.#raw = null;
   }
 }
+
+/** How a stage-1 evaluation ended. */
+export type Outcome = 'complete' | 'culled' | 'blew_up';
+
+/** One stage-1 evaluation (`evaluate_json`). */
+export interface Evaluation {
+  fitness: number;
+  distance: number;
+  steps: number;
+  outcome: Outcome;
+}
+
+/** One generation's figures (`history_json`, and the native `evolve`'s `history`). */
+export interface GenerationStats {
+  generation: number;
+  best: number;
+  mean: number;
+  complete: number;
+  culled: number;
+  blew_up: number;
+  evaluated: number;
+}
+
+/**
+ * One stage-1 evaluation, as the exact JSON text the core wrote (it is told
+ * back to `Evolution` unchanged, so no float is re-formatted on the way).
+ * `cull` is `Evolution.cullThreshold()`. Pure and deterministic.
+ */
+export function evaluateJson(genome: string, steps: number, dt: number, cull: number | null | undefined): string {
+  return pkg.evaluate_json(genome, steps, dt, cull ?? null);
+}
+
+/** What `Evolution.ask()` hands out: an index in the population and its genome JSON. */
+export interface Asked {
+  index: number;
+  genome: string;
+}
+
+/**
+ * Stage 1's genetic algorithm, ask/tell (sim-core `Stage1`). The result is a
+ * function of the settings only. Owns wasm memory: call `free()` when done.
+ */
+export class Evolution {
+  #raw: pkg.Evolution | null;
+
+  private constructor(raw: pkg.Evolution) {
+    this.#raw = raw;
+  }
+
+  /** A new run; `settingsJson` may hold any of sim-core's `EvolveSettings`. Throws a one-line Error. */
+  static create(settingsJson: string): Evolution {
+    return new Evolution(new pkg.Evolution(settingsJson));
+  }
+
+  /** A run saved by `stateJson()`. Throws a one-line Error for a bad state. */
+  static restore(stateJson: string): Evolution {
+    return new Evolution(pkg.Evolution.from_state(stateJson));
+  }
+
+  get #live(): pkg.Evolution {
+    if (!this.#raw) throw new Error('Evolution used after free()');
+    return this.#raw;
+  }
+
+  /** The individuals still to evaluate in this generation (none once done). */
+  ask(): Asked[] {
+    return JSON.parse(this.#live.ask_json()) as Asked[];
+  }
+
+  /** Tells back evaluations, `[{"index": i, "evaluation": {...}}]`; true when a generation ended. */
+  tellJson(resultsJson: string): boolean {
+    return this.#live.tell_json(resultsJson);
+  }
+
+  /** The interim cull's threshold for this generation (pass it to every evaluation). */
+  cullThreshold(): number | undefined {
+    return this.#live.cull_threshold();
+  }
+
+  generation(): number {
+    return this.#live.generation();
+  }
+
+  generations(): number {
+    return this.#live.generations();
+  }
+
+  population(): number {
+    return this.#live.population();
+  }
+
+  isDone(): boolean {
+    return this.#live.is_done();
+  }
+
+  stateJson(): string {
+    return this.#live.state_json();
+  }
+
+  settingsJson(): string {
+    return this.#live.settings_json();
+  }
+
+  historyJson(): string {
+    return this.#live.history_json();
+  }
+
+  championGenomeJson(): string | null {
+    return this.#live.champion_genome_json() ?? null;
+  }
+
+  championEvaluationJson(): string | null {
+    return this.#live.champion_evaluation_json() ?? null;
+  }
+
+  free(): void {
+    this.#raw?.free();
+    this.#raw = null;
+  }
+}

@@ -4,6 +4,7 @@
 // interpolated between the last two states.
 import { assertNever, errorText, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
 import { FixedStepClock } from './clock';
+import { EvolvePanel, type EvolutionView } from './evolve';
 import { SwimScene } from './scene';
 
 /** Simulated seconds per step, as in the paper and the CLI's default. */
@@ -16,7 +17,15 @@ const REFERENCE = 'creatures/reference.json';
 declare global {
   interface Window {
     /** A hook for the browser tests. */
-    __evoswim?: { steps(): number; com(): number[]; running(): boolean };
+    __evoswim?: {
+      steps(): number;
+      com(): number[];
+      running(): boolean;
+      /** The genome JSON being shown. */
+      genome(): string | null;
+      /** Where stage-1 evolution stands. */
+      evolution(): EvolutionView;
+    };
   }
 }
 
@@ -54,7 +63,6 @@ function showError(message: string): void {
 const scene = new SwimScene(ui.canvas);
 const clock = new FixedStepClock(DT, MAX_STEPS_PER_FRAME);
 const worker = new Worker(new URL('../worker/sim.worker.ts', import.meta.url), { type: 'module', name: 'sim' });
-ui.workers.textContent = '1';
 
 const state = {
   /** The genome JSON being shown (what Restart reloads). */
@@ -63,6 +71,8 @@ const state = {
   loading: true,
   /** Whether the reference is being loaded (a failure then falls back to a random creature). */
   loadingReference: false,
+  /** An evolved champion is shown: the reference, fetched late, does not replace it. */
+  showingChampion: false,
   inFlight: false,
   running: true,
   blewUp: false,
@@ -101,9 +111,10 @@ async function loadReference(): Promise<void> {
     if ((res.headers.get('content-type') ?? '').includes('text/html')) throw new Error('not found');
     text = await res.text();
   } catch (e) {
-    loadRandom(`No ${REFERENCE} (${errorText(e)})`);
+    if (!state.showingChampion) loadRandom(`No ${REFERENCE} (${errorText(e)})`);
     return;
   }
+  if (state.showingChampion) return;
   ui.note.textContent = `Reference creature (${REFERENCE}).`;
   state.loadingReference = true;
   beginLoad({ type: 'load', genome: text, dt: DT });
@@ -149,7 +160,7 @@ function onMessage(msg: FromWorker): void {
       state.inFlight = false;
       if (state.loadingReference) {
         showError(`${REFERENCE}: ${msg.message}`);
-        loadRandom(`Could not load ${REFERENCE}`);
+        if (!state.showingChampion) loadRandom(`Could not load ${REFERENCE}`);
       } else {
         showError(msg.message);
         // A failed step: hold still rather than fail again every frame (Play retries).
@@ -202,10 +213,26 @@ function animate(now: number): void {
 }
 requestAnimationFrame(animate);
 
+const panel = new EvolvePanel({
+  showError,
+  showChampion: (genome, note) => {
+    state.showingChampion = true;
+    state.loadingReference = false;
+    ui.note.textContent = note;
+    beginLoad({ type: 'load', genome, dt: DT });
+  },
+  setWorkers: (n) => {
+    ui.workers.textContent = String(n);
+  },
+});
+
 window.__evoswim = {
   steps: () => state.steps,
   com: () => [...state.com],
   running: () => state.running,
+  genome: () => state.genome,
+  evolution: () => panel.view(),
 };
 
 void loadReference();
+void panel.init();

@@ -1,7 +1,11 @@
-// Every message between the page (client/) and the simulation worker (worker/):
-// one discriminated union on `type`. Each side handles its half with a switch
-// whose default calls `assertNever`, so a new message kind that one side forgets
-// fails to compile.
+// Every message between the threads of the page, in one discriminated union on
+// `type`:
+//   page <-> simulation worker (sim.worker.ts): `load`, `load-random`, `frame` /
+//     `loaded`, `poses`, `error`;
+//   page <-> evolution coordinator (evolve.worker.ts): `evolve-*`;
+//   coordinator <-> evaluation pool (eval.worker.ts): `eval-*`.
+// Each side handles its half with a switch whose default calls `assertNever`, so
+// a new message kind that one side forgets fails to compile.
 
 /** Centre of mass, metres. */
 export type Vec3 = [number, number, number];
@@ -59,18 +63,177 @@ export interface ErrorMessage {
   message: string;
 }
 
+// ---------------------------------------------------------------------------
+// Stage 1 evolution: page <-> coordinator <-> evaluation pool.
+
+/**
+ * What the page lets a person choose for a stage-1 run; the rest of the
+ * settings take the paper's values (sim-core `EvolveSettings`). Sent as JSON to
+ * `new Evolution(...)`, so the field names are the Rust ones.
+ */
+export interface EvolveSettings {
+  seed: number;
+  population: number;
+  generations: number;
+  steps: number;
+  phase_shift: boolean;
+}
+
+/** Page → coordinator: start a new run with a pool of `workers` evaluation workers. */
+export interface EvolveStartMessage {
+  type: 'evolve-start';
+  settings: EvolveSettings;
+  workers: number;
+}
+
+/** Page → coordinator: go on with a run saved by `state_json()` (from IndexedDB). */
+export interface EvolveResumeMessage {
+  type: 'evolve-resume';
+  state: string;
+  workers: number;
+}
+
+/** Page → coordinator: hand out no more work; answer `evolve-snapshot` (phase `paused`) once the pool is idle. */
+export interface EvolvePauseMessage {
+  type: 'evolve-pause';
+}
+
+/** Page → coordinator: go on after a pause. */
+export interface EvolveContinueMessage {
+  type: 'evolve-continue';
+}
+
+/**
+ * Where a run stands: `running`; `pausing` (no new work handed out, results in
+ * flight still taken); `paused` (the pool is idle, `state` is complete); `done`.
+ */
+export type EvolvePhase = 'running' | 'pausing' | 'paused' | 'done';
+
+/**
+ * Coordinator → page: the whole picture, sent when a run starts or resumes,
+ * after every generation, when a pause takes hold and when the run ends. `state`
+ * (`Evolution.state_json()`) is what the page saves; `history` is
+ * `history_json()`; `champion` the best genome so far (with provenance).
+ */
+export interface EvolveSnapshotMessage {
+  type: 'evolve-snapshot';
+  /** Counts the runs this coordinator has started: messages of an older run are stale. */
+  run: number;
+  phase: EvolvePhase;
+  /** The generation being evaluated, 0-based: also how many are complete. */
+  generation: number;
+  generations: number;
+  population: number;
+  /** Evaluations finished, and to do, in the current generation (elites are not run again). */
+  evaluated: number;
+  toEvaluate: number;
+  /** Evaluation workers ready. */
+  workers: number;
+  settings: string;
+  state: string;
+  history: string;
+  champion: string | null;
+  championEvaluation: string | null;
+}
+
+/** Coordinator → page: evaluations came back (sent for every batch). */
+export interface EvolveProgressMessage {
+  type: 'evolve-progress';
+  run: number;
+  phase: EvolvePhase;
+  generation: number;
+  evaluated: number;
+  toEvaluate: number;
+  workers: number;
+}
+
+/** What failed: starting or resuming a run, an evaluation, or a worker of the pool. */
+export type EvolveErrorSource = 'start' | 'resume' | 'evaluate' | 'worker';
+
+/** Coordinator → page: something failed; `message` is one line. The coordinator keeps working. */
+export interface EvolveErrorMessage {
+  type: 'evolve-error';
+  during: EvolveErrorSource;
+  message: string;
+  /** Evaluation workers still usable. */
+  workers: number;
+}
+
+/** One individual to evaluate: its index in the population and its genome JSON. */
+export interface EvalItem {
+  index: number;
+  genome: string;
+}
+
+/** One individual's evaluation, as the exact JSON text `evaluate_json` returned. */
+export interface EvalResult {
+  index: number;
+  evaluation: string;
+}
+
+/** Coordinator → pool worker: evaluate these individuals (`evaluate_json(genome, steps, dt, cull)`). */
+export interface EvalBatchMessage {
+  type: 'eval-batch';
+  batch: number;
+  steps: number;
+  dt: number;
+  cull: number | null;
+  items: EvalItem[];
+}
+
+/** Pool worker → coordinator: the wasm module is loaded; work may come. */
+export interface EvalReadyMessage {
+  type: 'eval-ready';
+}
+
+/** Pool worker → coordinator: a batch is done, in the order it came. */
+export interface EvalResultsMessage {
+  type: 'eval-results';
+  batch: number;
+  results: EvalResult[];
+}
+
+/**
+ * Pool worker → coordinator: a batch failed (`batch` set), or the worker could
+ * not start (`batch` null: it takes no more work).
+ */
+export interface EvalErrorMessage {
+  type: 'eval-error';
+  batch: number | null;
+  message: string;
+}
+
 export type Message =
   | LoadMessage
   | LoadRandomMessage
   | FrameMessage
   | LoadedMessage
   | PosesMessage
-  | ErrorMessage;
+  | ErrorMessage
+  | EvolveStartMessage
+  | EvolveResumeMessage
+  | EvolvePauseMessage
+  | EvolveContinueMessage
+  | EvolveSnapshotMessage
+  | EvolveProgressMessage
+  | EvolveErrorMessage
+  | EvalBatchMessage
+  | EvalReadyMessage
+  | EvalResultsMessage
+  | EvalErrorMessage;
 
-/** What the page sends. */
+/** What the page sends the simulation worker. */
 export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'frame' }>;
-/** What the worker sends. */
-export type FromWorker = Exclude<Message, ToWorker>;
+/** What the simulation worker sends. */
+export type FromWorker = Extract<Message, { type: 'loaded' | 'poses' | 'error' }>;
+/** What the page sends the coordinator. */
+export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' }>;
+/** What the coordinator sends the page. */
+export type FromCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
+/** What the coordinator sends a pool worker. */
+export type ToEvaluator = Extract<Message, { type: 'eval-batch' }>;
+/** What a pool worker sends the coordinator. */
+export type FromEvaluator = Extract<Message, { type: 'eval-ready' | 'eval-results' | 'eval-error' }>;
 
 /** The default of an exhaustive switch: unreachable by the types, loud if reached at run time. */
 export function assertNever(value: never): never {
@@ -89,6 +252,17 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'load-random':
     case 'frame':
     case 'error':
+    case 'evolve-start':
+    case 'evolve-resume':
+    case 'evolve-pause':
+    case 'evolve-continue':
+    case 'evolve-snapshot':
+    case 'evolve-progress':
+    case 'evolve-error':
+    case 'eval-batch':
+    case 'eval-ready':
+    case 'eval-results':
+    case 'eval-error':
       return [];
     default:
       return assertNever(msg);

@@ -1,0 +1,161 @@
+// Where a stage-1 run is kept between visits: one record in IndexedDB, written
+// after every generation and on pause, read back on load to offer a resume.
+// `parseSavedRun` checks a record before the page trusts it (tests/web).
+import type { EvolveSettings } from '../shared/protocol';
+
+export const RUN_FORMAT = 'evoswim-run';
+export const RUN_VERSION = 1;
+
+/** One generation of `history` as the chart and the page use it. */
+export interface HistoryPoint {
+  generation: number;
+  best: number;
+  mean: number;
+  evaluated: number;
+}
+
+export interface SavedRun {
+  format: typeof RUN_FORMAT;
+  version: typeof RUN_VERSION;
+  /** What the form showed (for a new run with the same settings). */
+  settings: EvolveSettings;
+  /** `Evolution.state_json()`: everything needed to go on. */
+  state: string;
+  generation: number;
+  generations: number;
+  done: boolean;
+  /** `history_json()`, for the chart. */
+  history: string;
+  /** The best genome so far (JSON with provenance), or null before the first generation ends. */
+  champion: string | null;
+  /** Its fitness, or null. */
+  best: number | null;
+  savedAt: string;
+}
+
+function fail(field: string, message: string): never {
+  throw new Error(`saved run: ${field}: ${message}`);
+}
+
+function wholeNumber(value: unknown, field: string, min = 0): number {
+  if (typeof value !== 'number' || !Number.isSafeInteger(value) || value < min) fail(field, `${JSON.stringify(value)} is not a whole number >= ${min}`);
+  return value;
+}
+
+/** The history points of `history_json()` text; throws naming the bad entry. */
+export function parseHistory(text: string, field = 'history'): HistoryPoint[] {
+  let raw: unknown;
+  try {
+    raw = JSON.parse(text);
+  } catch {
+    fail(field, 'is not JSON');
+  }
+  if (!Array.isArray(raw)) fail(field, 'is not an array');
+  return raw.map((h: unknown, i) => {
+    const o = (typeof h === 'object' && h !== null ? h : {}) as Record<string, unknown>;
+    const at = `${field}[${i}]`;
+    for (const k of ['best', 'mean'] as const) if (typeof o[k] !== 'number' || !Number.isFinite(o[k])) fail(`${at}.${k}`, 'is not a finite number');
+    return {
+      generation: wholeNumber(o.generation, `${at}.generation`),
+      best: o.best as number,
+      mean: o.mean as number,
+      evaluated: wholeNumber(o.evaluated, `${at}.evaluated`),
+    };
+  });
+}
+
+/**
+ * Checks a record read from IndexedDB; throws one line naming the first bad field.
+ * The state itself is checked by the core when the run is resumed.
+ */
+export function parseSavedRun(value: unknown): SavedRun {
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) fail('record', 'is not an object');
+  const r = value as Record<string, unknown>;
+  if (r.format !== RUN_FORMAT) fail('format', `${JSON.stringify(r.format)} is not "${RUN_FORMAT}"`);
+  if (r.version !== RUN_VERSION) fail('version', `${JSON.stringify(r.version)} is not ${RUN_VERSION}`);
+  const s = (typeof r.settings === 'object' && r.settings !== null ? r.settings : fail('settings', 'is not an object')) as Record<string, unknown>;
+  const settings: EvolveSettings = {
+    seed: wholeNumber(s.seed, 'settings.seed'),
+    population: wholeNumber(s.population, 'settings.population', 2),
+    generations: wholeNumber(s.generations, 'settings.generations', 1),
+    steps: wholeNumber(s.steps, 'settings.steps', 1),
+    phase_shift: typeof s.phase_shift === 'boolean' ? s.phase_shift : fail('settings.phase_shift', 'is not true or false'),
+  };
+  if (typeof r.state !== 'string' || r.state === '') fail('state', 'is not a non-empty string');
+  const generation = wholeNumber(r.generation, 'generation');
+  const generations = wholeNumber(r.generations, 'generations', 1);
+  if (generation > generations) fail('generation', `${generation} is past generations (${generations})`);
+  if (typeof r.done !== 'boolean') fail('done', 'is not true or false');
+  if (typeof r.history !== 'string') fail('history', 'is not a string');
+  const history = parseHistory(r.history);
+  if (history.length !== generation) fail('history', `has ${history.length} generations, not ${generation}`);
+  if (r.champion !== null && typeof r.champion !== 'string') fail('champion', 'is not a string or null');
+  if (r.best !== null && (typeof r.best !== 'number' || !Number.isFinite(r.best))) fail('best', 'is not a finite number or null');
+  if (typeof r.savedAt !== 'string') fail('savedAt', 'is not a string');
+  return {
+    format: RUN_FORMAT,
+    version: RUN_VERSION,
+    settings,
+    state: r.state,
+    generation,
+    generations,
+    done: r.done,
+    history: r.history,
+    champion: r.champion as string | null,
+    best: r.best as number | null,
+    savedAt: r.savedAt,
+  };
+}
+
+/** The one saved run. */
+export interface RunStore {
+  /** The record as stored (check it with `parseSavedRun`), or undefined. */
+  load(): Promise<unknown>;
+  save(run: SavedRun): Promise<void>;
+  clear(): Promise<void>;
+}
+
+const DB_NAME = 'evoswim';
+const DB_VERSION = 1;
+const STORE = 'runs';
+const KEY = 'stage1';
+
+function request<T>(req: IDBRequest<T>): Promise<T> {
+  return new Promise((resolve, reject) => {
+    req.onsuccess = () => resolve(req.result);
+    req.onerror = () => reject(req.error ?? new Error('IndexedDB request failed'));
+  });
+}
+
+/** Opens (creating on first use) the page's IndexedDB database. */
+export async function openRunStore(factory: IDBFactory = indexedDB): Promise<RunStore> {
+  const open = factory.open(DB_NAME, DB_VERSION);
+  open.onupgradeneeded = () => {
+    if (!open.result.objectStoreNames.contains(STORE)) open.result.createObjectStore(STORE);
+  };
+  const db = await new Promise<IDBDatabase>((resolve, reject) => {
+    open.onsuccess = () => resolve(open.result);
+    open.onerror = () => reject(open.error ?? new Error('IndexedDB could not be opened'));
+    open.onblocked = () => reject(new Error('IndexedDB is blocked by another tab'));
+  });
+  const tx = (mode: IDBTransactionMode) => db.transaction(STORE, mode).objectStore(STORE);
+  const done = (t: IDBTransaction) =>
+    new Promise<void>((resolve, reject) => {
+      t.oncomplete = () => resolve();
+      t.onerror = () => reject(t.error ?? new Error('IndexedDB write failed'));
+      t.onabort = () => reject(t.error ?? new Error('IndexedDB write aborted'));
+    });
+  return {
+    load: () => request(tx('readonly').get(KEY)) as Promise<unknown>,
+    save: async (run) => {
+      const store = tx('readwrite');
+      store.put(run, KEY);
+      await done(store.transaction);
+    },
+    clear: async () => {
+      const store = tx('readwrite');
+      store.delete(KEY);
+      await done(store.transaction);
+    },
+  };
+}

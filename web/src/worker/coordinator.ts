@@ -1,0 +1,424 @@
+// The evolution coordinator's logic, apart from the worker scope so that tests
+// drive it with fake pools (tests/web/coordinator.test.ts, tests/wasm/evolve.test.ts).
+//
+// It holds the one `Evolution` (ask/tell) and a pool of evaluation workers. Each
+// generation's individuals are handed out in small batches to whichever worker
+// has room (`schedule.ts`), results are told back by index as they come, in any
+// order, and the page hears of every batch (`evolve-progress`) and of every
+// generation, pause and end (`evolve-snapshot`, with the state to save). The
+// result is a function of the settings only: how many workers there are, and
+// which of them evaluates what, changes nothing.
+import {
+  assertNever,
+  errorText,
+  type EvalItem,
+  type EvalResult,
+  type EvolveErrorSource,
+  type EvolvePhase,
+  type EvolveSnapshotMessage,
+  type FromCoordinator,
+  type FromEvaluator,
+  type ToCoordinator,
+  type ToEvaluator,
+} from '../shared/protocol';
+import { DEPTH, GenerationSchedule, batchSize } from './schedule';
+
+/** What the coordinator needs of a run (web/src/wasm.ts's `Evolution`). */
+export interface EvolutionLike {
+  ask(): EvalItem[];
+  tellJson(resultsJson: string): boolean;
+  cullThreshold(): number | undefined;
+  generation(): number;
+  generations(): number;
+  population(): number;
+  isDone(): boolean;
+  stateJson(): string;
+  settingsJson(): string;
+  historyJson(): string;
+  championGenomeJson(): string | null;
+  championEvaluationJson(): string | null;
+  free(): void;
+}
+
+export interface CoordinatorDeps {
+  /** A new run from settings JSON; throws an Error with a one-line message. */
+  create(settingsJson: string): EvolutionLike;
+  /** A run from a saved state; throws an Error with a one-line message. */
+  restore(stateJson: string): EvolutionLike;
+  /** To the page. */
+  post(msg: FromCoordinator): void;
+  /**
+   * Makes a pool of `count` workers, numbered 0 to count - 1, ending any pool
+   * before. Each answers through `fromEvaluator`: `eval-ready` once it can work.
+   */
+  spawn(count: number): void;
+  /** To pool worker `worker`. */
+  send(worker: number, msg: ToEvaluator): void;
+}
+
+/** Pool sizes the coordinator accepts. */
+export const MAX_WORKERS = 32;
+
+interface PoolWorker {
+  ready: boolean;
+  dead: boolean;
+  /** Batches out with this worker (of any run). */
+  batches: Set<number>;
+}
+
+interface Batch {
+  worker: number;
+  run: number;
+  generation: number;
+  indices: number[];
+}
+
+interface Run {
+  evolution: EvolutionLike;
+  steps: number;
+  dt: number;
+  phase: EvolvePhase;
+  schedule: GenerationSchedule | null;
+  cull: number | null;
+}
+
+/** The pool size to use for a requested count: a whole number in [1, MAX_WORKERS]. */
+export function poolSize(requested: number): number {
+  if (!Number.isFinite(requested)) return 1;
+  return Math.max(1, Math.min(MAX_WORKERS, Math.floor(requested)));
+}
+
+/** `steps` and `dt` of a settings JSON (`Evolution.settings_json()`). */
+function evalSettings(settingsJson: string): { steps: number; dt: number } {
+  const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown };
+  if (typeof s.steps !== 'number' || typeof s.dt !== 'number') throw new Error('settings: no steps or dt');
+  return { steps: s.steps, dt: s.dt };
+}
+
+/** `[{"index": i, "evaluation": <the evaluation JSON as the worker sent it>}]`, floats untouched. */
+export function resultsJson(results: readonly EvalResult[]): string {
+  return `[${results.map((r) => `{"index":${r.index},"evaluation":${r.evaluation}}`).join(',')}]`;
+}
+
+export class Coordinator {
+  readonly #deps: CoordinatorDeps;
+  #pool: PoolWorker[] = [];
+  #batches = new Map<number, Batch>();
+  #nextBatch = 1;
+  #runs = 0;
+  #run: Run | null = null;
+
+  constructor(deps: CoordinatorDeps) {
+    this.#deps = deps;
+  }
+
+  /** Workers of the pool that have not failed. */
+  get workers(): number {
+    return this.#pool.filter((w) => !w.dead).length;
+  }
+
+  get phase(): EvolvePhase | 'idle' {
+    return this.#run?.phase ?? 'idle';
+  }
+
+  /** A message from the page. */
+  fromPage(msg: ToCoordinator): void {
+    switch (msg.type) {
+      case 'evolve-start':
+        this.#begin('start', msg.workers, () => this.#deps.create(JSON.stringify(msg.settings)));
+        return;
+      case 'evolve-resume':
+        this.#begin('resume', msg.workers, () => this.#deps.restore(msg.state));
+        return;
+      case 'evolve-pause':
+        this.#pause();
+        return;
+      case 'evolve-continue':
+        this.#continue();
+        return;
+      default:
+        assertNever(msg);
+    }
+  }
+
+  /** A message from pool worker `worker`. */
+  fromEvaluator(worker: number, msg: FromEvaluator): void {
+    const w = this.#pool[worker];
+    if (!w || w.dead) return;
+    switch (msg.type) {
+      case 'eval-ready':
+        w.ready = true;
+        this.#progress();
+        this.#pump();
+        return;
+      case 'eval-results':
+        this.#results(worker, msg.batch, msg.results);
+        return;
+      case 'eval-error':
+        if (msg.batch === null) this.workerFailed(worker, msg.message);
+        else this.#batchFailed(worker, msg.batch, msg.message);
+        return;
+      default:
+        assertNever(msg);
+    }
+  }
+
+  /** Pool worker `worker` is gone (it could not load, or crashed): its work goes to the others. */
+  workerFailed(worker: number, message: string): void {
+    const w = this.#pool[worker];
+    if (!w || w.dead) return;
+    w.dead = true;
+    w.ready = false;
+    for (const id of w.batches) this.#giveBack(id);
+    w.batches.clear();
+    const left = this.workers;
+    const run = this.#run;
+    let text = `Evaluation worker ${worker + 1} of ${this.#pool.length} failed: ${message}; ${left} left`;
+    if (left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
+      run.phase = 'paused';
+      text += '; the run is paused (continue it to try new workers)';
+      this.#error('worker', text);
+      this.#snapshot();
+      return;
+    }
+    this.#error('worker', text);
+    this.#pump();
+  }
+
+  /** Frees the run. */
+  close(): void {
+    this.#run?.evolution.free();
+    this.#run = null;
+  }
+
+  #begin(during: EvolveErrorSource, workers: number, make: () => EvolutionLike): void {
+    let evolution: EvolutionLike;
+    let settings: { steps: number; dt: number };
+    try {
+      evolution = make();
+    } catch (e) {
+      this.#error(during, errorText(e));
+      return;
+    }
+    try {
+      settings = evalSettings(evolution.settingsJson());
+    } catch (e) {
+      evolution.free();
+      this.#error(during, errorText(e));
+      return;
+    }
+    this.close();
+    this.#runs++;
+    this.#run = { evolution, ...settings, phase: 'running', schedule: null, cull: null };
+    this.#ensurePool(poolSize(workers));
+    if (evolution.isDone()) {
+      this.#run.phase = 'done';
+    } else if (!this.#nextGeneration()) {
+      return;
+    }
+    this.#snapshot();
+    this.#pump();
+  }
+
+  #ensurePool(count: number): void {
+    if (this.#pool.length === count && this.workers === count) return;
+    // A new pool: batches out with the old one will never come back.
+    this.#batches.clear();
+    this.#pool = Array.from({ length: count }, () => ({ ready: false, dead: false, batches: new Set<number>() }));
+    this.#deps.spawn(count);
+  }
+
+  /**
+   * Sets up the current generation's schedule (a generation with nothing to
+   * evaluate is told at once). False when the run failed on the way.
+   */
+  #nextGeneration(): boolean {
+    const run = this.#run;
+    if (!run) return false;
+    try {
+      for (;;) {
+        if (run.evolution.isDone()) {
+          run.phase = 'done';
+          run.schedule = null;
+          return true;
+        }
+        const schedule = new GenerationSchedule(run.evolution.ask());
+        run.schedule = schedule;
+        run.cull = run.evolution.cullThreshold() ?? null;
+        if (schedule.total > 0) return true;
+        run.evolution.tellJson('[]');
+      }
+    } catch (e) {
+      run.phase = 'paused';
+      run.schedule = null;
+      this.#error('evaluate', errorText(e));
+      return false;
+    }
+  }
+
+  #pause(): void {
+    const run = this.#run;
+    if (!run || run.phase !== 'running') return;
+    if ((run.schedule?.outstanding ?? 0) > 0) {
+      run.phase = 'pausing';
+      this.#progress();
+    } else {
+      run.phase = 'paused';
+      this.#snapshot();
+    }
+  }
+
+  #continue(): void {
+    const run = this.#run;
+    if (!run || (run.phase !== 'paused' && run.phase !== 'pausing')) return;
+    if (run.schedule === null && !this.#nextGeneration()) return;
+    // Every worker failed: try a new pool of the same size.
+    if (this.workers === 0) this.#ensurePool(Math.max(1, this.#pool.length));
+    run.phase = run.evolution.isDone() ? 'done' : 'running';
+    if (run.phase === 'done') this.#snapshot();
+    else this.#progress();
+    this.#pump();
+  }
+
+  /** Hands out work to every ready worker with room. */
+  #pump(): void {
+    const run = this.#run;
+    if (!run || run.phase !== 'running' || !run.schedule) return;
+    const schedule = run.schedule;
+    const ready = this.#pool.filter((w) => w.ready && !w.dead).length;
+    if (ready === 0) return;
+    for (let k = 0; k < this.#pool.length; k++) {
+      const w = this.#pool[k];
+      if (!w || !w.ready || w.dead) continue;
+      while (w.batches.size < DEPTH && schedule.waiting > 0) {
+        const items = schedule.take(batchSize(schedule.waiting, ready));
+        const id = this.#nextBatch++;
+        this.#batches.set(id, { worker: k, run: this.#runs, generation: run.evolution.generation(), indices: items.map((i) => i.index) });
+        w.batches.add(id);
+        this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, items });
+      }
+    }
+  }
+
+  /** Takes batch `id` back from its worker; returns it if it belongs to the current generation. */
+  #takeBatch(worker: number, id: number): Batch | null {
+    const batch = this.#batches.get(id);
+    if (!batch || batch.worker !== worker) return null;
+    this.#batches.delete(id);
+    this.#pool[worker]?.batches.delete(id);
+    const run = this.#run;
+    if (!run || batch.run !== this.#runs || !run.schedule || batch.generation !== run.evolution.generation()) return null;
+    return batch;
+  }
+
+  #giveBack(id: number): void {
+    const batch = this.#batches.get(id);
+    if (!batch) return;
+    this.#batches.delete(id);
+    const run = this.#run;
+    if (run?.schedule && batch.run === this.#runs && batch.generation === run.evolution.generation()) run.schedule.giveBack(batch.indices);
+  }
+
+  #results(worker: number, id: number, results: readonly EvalResult[]): void {
+    const batch = this.#takeBatch(worker, id);
+    const run = this.#run;
+    if (!batch || !run?.schedule) {
+      this.#pump(); // a stale batch: its worker has room again
+      return;
+    }
+    const schedule = run.schedule;
+    const mine = new Set(batch.indices);
+    const told = new Map<number, EvalResult>();
+    for (const r of results) if (mine.has(r.index) && !told.has(r.index)) told.set(r.index, r);
+    const accepted = [...told.values()];
+    let ended: boolean;
+    try {
+      ended = accepted.length > 0 && run.evolution.tellJson(resultsJson(accepted));
+    } catch (e) {
+      schedule.giveBack(batch.indices);
+      this.#stop('evaluate', `an evaluation could not be told: ${errorText(e)}`);
+      return;
+    }
+    schedule.settle(accepted.map((r) => r.index));
+    // Any of the batch that did not come back waits again.
+    schedule.giveBack(batch.indices.filter((i) => !told.has(i)));
+    if (ended) {
+      if (!schedule.finished) {
+        this.#stop('evaluate', 'the generation ended before every result was back');
+        return;
+      }
+      const pausing = run.phase === 'pausing';
+      if (!this.#nextGeneration()) {
+        this.#snapshot();
+        return;
+      }
+      if (pausing && run.phase !== 'done') run.phase = 'paused';
+      this.#snapshot();
+    } else if (run.phase === 'pausing' && schedule.outstanding === 0) {
+      run.phase = 'paused';
+      this.#snapshot();
+    } else {
+      this.#progress();
+    }
+    this.#pump();
+  }
+
+  #batchFailed(worker: number, id: number, message: string): void {
+    const batch = this.#takeBatch(worker, id);
+    if (!batch) {
+      this.#pump();
+      return;
+    }
+    this.#run?.schedule?.giveBack(batch.indices);
+    this.#stop('evaluate', `evaluation failed: ${message}`);
+  }
+
+  /** Pauses the run after a failure and says why (continuing retries). */
+  #stop(during: EvolveErrorSource, message: string): void {
+    const run = this.#run;
+    if (run && (run.phase === 'running' || run.phase === 'pausing')) run.phase = 'paused';
+    this.#error(during, `${message}; the run is paused`);
+    if (run) this.#snapshot();
+  }
+
+  #error(during: EvolveErrorSource, message: string): void {
+    this.#deps.post({ type: 'evolve-error', during, message, workers: this.workers });
+  }
+
+  #progress(): void {
+    const run = this.#run;
+    if (!run) return;
+    this.#deps.post({
+      type: 'evolve-progress',
+      run: this.#runs,
+      phase: run.phase,
+      generation: run.evolution.generation(),
+      evaluated: run.schedule?.done ?? 0,
+      toEvaluate: run.schedule?.total ?? 0,
+      workers: this.workers,
+    });
+  }
+
+  #snapshot(): void {
+    const run = this.#run;
+    if (!run) return;
+    const e = run.evolution;
+    const msg: EvolveSnapshotMessage = {
+      type: 'evolve-snapshot',
+      run: this.#runs,
+      phase: run.phase,
+      generation: e.generation(),
+      generations: e.generations(),
+      population: e.population(),
+      evaluated: run.schedule?.done ?? 0,
+      toEvaluate: run.schedule?.total ?? 0,
+      workers: this.workers,
+      settings: e.settingsJson(),
+      state: e.stateJson(),
+      history: e.historyJson(),
+      champion: e.championGenomeJson(),
+      championEvaluation: e.championEvaluationJson(),
+    };
+    this.#deps.post(msg);
+  }
+}
