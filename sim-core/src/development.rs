@@ -87,6 +87,16 @@ impl Phenotype {
         self.parts.iter().map(|p| p.mass).sum()
     }
 
+    /// The same body turned by `rotation` about its centre of mass (the origin),
+    /// then moved so that its centre of mass is at `com`.
+    pub fn placed(mut self, rotation: Quat, com: Vec3) -> Phenotype {
+        for p in self.parts.iter_mut() {
+            p.position = rotation * p.position + com;
+            p.rotation = (rotation * p.rotation).normalize();
+        }
+        self
+    }
+
     /// The two end points (hemisphere centres) of a part, in the body frame.
     pub fn end_points(&self, i: usize) -> (Vec3, Vec3) {
         let p = &self.parts[i];

@@ -25,6 +25,9 @@ pub struct Genotype {
     pub root: usize,
     pub nodes: Vec<NodeGene>,
     pub edges: Vec<EdgeGene>,
+    /// The stage-2 brain, once trained (`crate::brain`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub brain: Option<crate::brain::BrainGene>,
     /// Free-form record of how the creature was made (seed, settings, fitness).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<serde_json::Value>,
@@ -135,6 +138,38 @@ impl Genotype {
         }
         for (i, e) in self.edges.iter().enumerate() {
             e.validate(&format!("edges[{i}]"), self.nodes.len())?;
+        }
+        if let Some(b) = &self.brain {
+            let dofs = crate::development::develop(self).dofs();
+            let inputs = crate::brain::inputs(dofs);
+            if b.hidden < 1 || b.hidden > 2 * inputs.max(1) {
+                return Err(InputError::new(
+                    "brain.hidden",
+                    format!(
+                        "{} is out of range [1, {}] for a body of {dofs} DOF",
+                        b.hidden,
+                        2 * inputs
+                    ),
+                ));
+            }
+            let want = crate::brain::chromosome_length(dofs, b.hidden);
+            if b.weights.len() != want {
+                return Err(InputError::new(
+                    "brain.weights",
+                    format!(
+                        "has {} weights; a body of {dofs} DOF with {} hidden nodes needs {want}",
+                        b.weights.len(),
+                        b.hidden
+                    ),
+                ));
+            }
+            for (k, w) in b.weights.iter().enumerate() {
+                check_range(
+                    &format!("brain.weights[{k}]"),
+                    *w,
+                    (-crate::brain::MAX_WEIGHT, crate::brain::MAX_WEIGHT),
+                )?;
+            }
         }
         Ok(())
     }

@@ -4,15 +4,18 @@
 //! Modules follow the paper: `genotype` (section 3), `development` (Figure 3),
 //! `controller` (equation 1), `drag` (equations 2 to 9), `world` (section 5),
 //! `fitness` (equation 10), `swim` (a straight-swimming run and its report).
+pub mod brain;
 pub mod controller;
 pub mod development;
 pub mod drag;
 pub mod error;
 pub mod files;
 pub mod fitness;
+pub mod follow;
 pub mod ga;
 pub mod genotype;
 pub mod mass;
+pub mod path;
 pub mod random;
 pub mod ranges;
 pub mod rng;

@@ -72,6 +72,7 @@ fn attempt(rng: &mut Rng) -> Genotype {
         root: 0,
         nodes,
         edges,
+        brain: None,
         provenance: None,
     }
 }

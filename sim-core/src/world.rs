@@ -85,6 +85,16 @@ pub fn check_dt(dt: f32) -> Result<(), InputError> {
     check_range("dt", dt, (1e-4, 0.2))
 }
 
+/// The brain's hold on the controllers for one cycle (see `crate::brain`): per DOF
+/// (in body-part order, then DOF order) a scale and a shift in cycles, and the
+/// cycle duration D.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Modulation {
+    pub scale: Vec<f32>,
+    pub shift: Vec<f32>,
+    pub duration: f32,
+}
+
 /// Why a run was stopped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BlowUp {
@@ -147,6 +157,11 @@ pub struct Swimmer {
     com: Vec3,
     com_velocity: Vec3,
     blew_up: Option<BlowUp>,
+    /// With a brain: the modulation of the current cycle, the phase within it
+    /// (0 to 1), and whether a new cycle starts at the next step.
+    modulation: Option<Modulation>,
+    cycle_phase: f32,
+    cycle_start: bool,
 }
 
 fn pose(position: Vec3, rotation: Quat) -> Pose {
@@ -311,6 +326,9 @@ impl Swimmer {
             com: Vec3::ZERO,
             com_velocity: Vec3::ZERO,
             blew_up: None,
+            modulation: None,
+            cycle_phase: 0.0,
+            cycle_start: true,
         };
         s.com = s.measure_com().0;
         s.fitness = StraightFitness::new(s.com);
@@ -356,8 +374,14 @@ impl Swimmer {
         let Some((mb, _)) = self.multibody_joints.get_mut(handle) else {
             return;
         };
-        for m in &self.motors {
-            let u = control_signal(&m.points, d, m.phase, t);
+        let phase = self.cycle_phase;
+        for (k, m) in self.motors.iter().enumerate() {
+            let u = match &self.modulation {
+                // Stage 2: the cycle's phase, warped and scaled by the brain.
+                Some(b) => control_signal(&m.points, 1.0, m.phase + b.shift[k], phase) * b.scale[k],
+                // Stage 1: equation 1 at time t.
+                None => control_signal(&m.points, d, m.phase, t),
+            };
             let target = target_angle(u, m.min, m.max);
             if let Some(l) = mb.link_mut(m.link) {
                 let q = l.joint.coords()[m.slot];
@@ -521,6 +545,13 @@ impl Swimmer {
             &(),
         );
         self.steps += 1;
+        if let Some(b) = &self.modulation {
+            self.cycle_phase += self.settings.dt / b.duration;
+            if self.cycle_phase >= 1.0 {
+                self.cycle_phase = (self.cycle_phase - 1.0).min(0.999_999);
+                self.cycle_start = true;
+            }
+        }
         self.conserve_momentum(before, force, torque);
         if let Some(reason) = self.check_blow_up() {
             let b = BlowUp {
@@ -556,6 +587,36 @@ impl Swimmer {
             }
         }
         None
+    }
+
+    /// Number of motorised DOFs (the length a `Modulation` needs).
+    pub fn motor_count(&self) -> usize {
+        self.motors.len()
+    }
+
+    /// True when a new controller cycle starts at the next step: the moment the
+    /// brain's outputs are sampled (section 7.1).
+    pub fn at_cycle_start(&self) -> bool {
+        self.cycle_start
+    }
+
+    /// The brain's modulation for the cycle that starts now. Its vectors must have
+    /// `motor_count()` entries.
+    pub fn set_modulation(&mut self, m: Modulation) {
+        debug_assert_eq!(m.scale.len(), self.motors.len());
+        debug_assert_eq!(m.shift.len(), self.motors.len());
+        self.modulation = Some(m);
+        self.cycle_start = false;
+    }
+
+    /// The current cycle's phase in [0, 1) (stage 2).
+    pub fn cycle_phase(&self) -> f32 {
+        self.cycle_phase
+    }
+
+    /// Orientation of part `i`.
+    pub fn part_rotation(&self, i: usize) -> Quat {
+        *self.bodies[self.parts[i].body].rotation()
     }
 
     pub fn blew_up(&self) -> bool {

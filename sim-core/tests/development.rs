@@ -183,6 +183,7 @@ fn genotype_strategy() -> impl Strategy<Value = Genotype> {
                 root,
                 nodes,
                 edges,
+                brain: None,
                 provenance: None,
             }
         })

@@ -36,6 +36,7 @@ pub fn crossover(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {
         root: if a.root < n { a.root } else { 0 },
         nodes,
         edges,
+        brain: None,
         provenance: None,
         ..a.clone()
     };

@@ -10,6 +10,7 @@ use crate::rng::Rng;
 
 pub fn graft(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {
     let mut child = Genotype {
+        brain: None,
         provenance: None,
         ..a.clone()
     };

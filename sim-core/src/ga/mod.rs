@@ -13,3 +13,5 @@ pub mod graph;
 pub mod mutation;
 pub mod selection;
 pub mod stage1;
+pub mod stage2;
+pub mod vector;

@@ -51,6 +51,7 @@ pub fn genotype(nodes: Vec<NodeGene>, edges: Vec<EdgeGene>) -> Genotype {
         root: 0,
         nodes,
         edges,
+        brain: None,
         provenance: None,
     }
 }

@@ -15,7 +15,8 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: evoswim <random|drag|swim|evolve|bench> [options]  (see README.md)";
+const USAGE: &str =
+    "usage: evoswim <random|drag|swim|evolve|train|follow|bench> [options]  (see README.md)";
 
 enum Failure {
     /// Bad input: exit 2.
@@ -59,6 +60,8 @@ fn run(raw: &[String]) -> Result<String, Failure> {
         "swim" => cmd_swim(rest),
         "bench" => cmd_bench(rest),
         "evolve" => cmd_evolve(rest),
+        "train" => cmd_train(rest),
+        "follow" => cmd_follow(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             std::process::exit(0)
@@ -72,6 +75,13 @@ fn load_genome(path: &str) -> Result<Genotype, Failure> {
     let text =
         read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
     Genotype::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
+}
+
+/// Reads and validates a path file.
+fn load_path(path: &str) -> Result<sim_core::path::Path, Failure> {
+    let text =
+        read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    sim_core::path::Path::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
 }
 
 fn write_file(path: &str, text: &str) -> Result<(), Failure> {
@@ -358,4 +368,179 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
 
 fn default_threads() -> u32 {
     std::thread::available_parallelism().map_or(1, |n| n.get() as u32)
+}
+
+/// Stage 2: trains a brain for a creature on one path.
+fn cmd_train(raw: &[String]) -> Result<String, Failure> {
+    use rayon::prelude::*;
+    use sim_core::ga::stage2::{Stage2, TrainSettings};
+    let a = Args::parse(
+        raw,
+        &[
+            "--creature",
+            "--path",
+            "--seed",
+            "--population",
+            "--generations",
+            "--steps",
+            "--threads",
+            "--out",
+            "--hidden-factor",
+        ],
+        &["--quiet"],
+    )?;
+    let creature_file = a.required("--creature")?.to_string();
+    let path_file = a.required("--path")?.to_string();
+    if a.get("--seed").is_none() {
+        return Err(Failure::Input("--seed: required".into()));
+    }
+    let out = a.required("--out")?.to_string();
+    let creature = load_genome(&creature_file)?;
+    let path = load_path(&path_file)?;
+    let settings = TrainSettings {
+        seed: a.u64_or("--seed", 0)?,
+        population: a.u32_in("--population", 200, 2, 10_000)? as usize,
+        generations: a.u32_in("--generations", 100, 1, 100_000)?,
+        steps: a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
+        hidden_factor: a.f32_in("--hidden-factor", 1.0, 1.0, 2.0)?,
+        ..Default::default()
+    };
+    let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let start = std::time::Instant::now();
+    let mut run = Stage2::new(settings.clone(), &creature, &path)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
+    while !run.is_done() {
+        let asked = run.ask();
+        let results: Vec<_> = pool.install(|| {
+            asked
+                .par_iter()
+                .map(|(i, w)| (*i, run.evaluate(w, &path)))
+                .collect()
+        });
+        run.tell(results)
+            .map_err(|e| Failure::Internal(e.to_string()))?;
+        if let Some(h) = run.history.last() {
+            bar.generation(h.generation + 1, h.best, h.mean);
+        }
+    }
+    bar.finish();
+    let seconds = start.elapsed().as_secs_f64();
+    let champion = run.champion.clone().expect("a finished run has a champion");
+    let mut best = run.champion_genotype().expect("champion");
+    let mut provenance = creature
+        .provenance
+        .clone()
+        .unwrap_or_else(|| serde_json::json!({}));
+    provenance["stage2"] = serde_json::json!({
+        "made_by": format!(
+            "evoswim train --creature {creature_file} --path {path_file} --seed {} --population {} --generations {} --steps {}",
+            settings.seed, settings.population, settings.generations, settings.steps
+        ),
+        "path": path_file,
+        "settings": settings,
+        "fitness": champion.report.fitness,
+        "generation": champion.generation,
+        "placement": run.placement,
+    });
+    best.provenance = Some(provenance);
+    write_file(&out, &(best.to_json() + "\n"))?;
+    let survivors = run.history.last().map_or(0, |h| h.survivors);
+    Ok(to_json(serde_json::json!({
+        "out": out,
+        "best_fitness": champion.report.fitness,
+        "best_generation": champion.generation,
+        "best": champion.report,
+        "survivors": survivors,
+        "generations": settings.generations,
+        "population": settings.population,
+        "steps": settings.steps,
+        "hidden": run.hidden,
+        "weights": sim_core::brain::chromosome_length(run.dofs, run.hidden),
+        "seed": settings.seed,
+        "threads": threads,
+        "evaluations": run.total_evaluations,
+        "seconds": seconds,
+        "history": run.history,
+    })))
+}
+
+/// How well a creature (with its brain, if it has one) follows a path.
+fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
+    use sim_core::follow::{follow, placement, FollowSettings};
+    let a = Args::parse(
+        raw,
+        &["--creature", "--path", "--steps", "--trace"],
+        &["--quiet"],
+    )?;
+    let creature_file = a.required("--creature")?;
+    let path_file = a.required("--path")?;
+    let creature = load_genome(creature_file)?;
+    let path = load_path(path_file)?;
+    let dt = 0.05;
+    let place = placement(&creature, &path, dt);
+    let body_length = sim_core::development::develop(&creature).body_length;
+    // Long enough to swim the whole path at the creature's straight speed, twice over.
+    let auto = if place.straight_speed > 1e-3 {
+        (2.0 * path.length() / place.straight_speed / dt).ceil() as u64
+    } else {
+        20_000
+    };
+    let steps = match a.get("--steps") {
+        Some(_) => a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
+        None => auto.clamp(200, 50_000) as u32,
+    };
+    let settings = FollowSettings {
+        steps,
+        dt,
+        heading_limit: 3.0 * body_length,
+        check_until: steps,
+        abort: false,
+        stop_at_end: true,
+    };
+    struct Trace(Option<String>);
+    impl sim_core::follow::Observer for Trace {
+        fn step(&mut self, s: &sim_core::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
+            if let Some(buf) = self.0.as_mut() {
+                let c = s.com();
+                buf.push_str(&format!(
+                    "{},{},{},{},{},{},{},{}\n",
+                    s.steps_done(),
+                    s.time(),
+                    c.x,
+                    c.y,
+                    c.z,
+                    target.x,
+                    target.y,
+                    target.z
+                ));
+            }
+        }
+    }
+    let mut trace = Trace(
+        a.get("--trace")
+            .map(|_| String::from("step,time,com_x,com_y,com_z,target_x,target_y,target_z\n")),
+    );
+    let report = follow(
+        &creature,
+        creature.brain.as_ref(),
+        &path,
+        &place,
+        &settings,
+        &mut trace,
+    );
+    if let (Some(p), Some(buf)) = (a.get("--trace"), trace.0) {
+        write_file(p, &buf)?;
+    }
+    let mut v = serde_json::to_value(&report).expect("serialises");
+    v["brain"] = serde_json::json!(creature.brain.is_some());
+    v["path_length"] = serde_json::json!(path.length());
+    v["straight_speed"] = serde_json::json!(place.straight_speed);
+    v["steps_asked"] = serde_json::json!(steps);
+    v["heading_limit"] = serde_json::json!(settings.heading_limit);
+    Ok(to_json(v))
 }

@@ -1,0 +1,312 @@
+//! Stage 2: equation 12's groups, equation 13's checktime, following a path, and the
+//! train and follow commands.
+use sim_core::follow::{follow, placement, FollowReport, FollowSettings, Group};
+use sim_core::ga::stage2::{checktime, Stage2, TrainSettings};
+use sim_core::genotype::Genotype;
+use sim_core::path::Path;
+use std::process::Command;
+
+fn creature(name: &str) -> Genotype {
+    let p = format!(
+        "{}/../public/creatures/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Genotype::from_json(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+fn report(group: Group, fitness: f64) -> FollowReport {
+    FollowReport {
+        fitness,
+        group,
+        integral: fitness,
+        steps: 10,
+        mean_dmin: 0.0,
+        max_dmin: 0.0,
+        progress: 0.0,
+        mean_path_speed: 0.0,
+        heading_failure: group == Group::HeadingFailure,
+        blew_up: group == Group::BlewUp,
+        body_length: 1.0,
+    }
+}
+
+#[test]
+fn checktime_grows_with_the_survivors() {
+    // zeta ((1 - alpha) S / P + alpha)
+    assert_eq!(checktime(1000, 0.3, 0, 200), 300);
+    assert_eq!(checktime(1000, 0.3, 50, 200), 475);
+    assert_eq!(checktime(1000, 0.3, 200, 200), 1000);
+    assert_eq!(checktime(1000, 0.0, 100, 200), 500);
+}
+
+#[test]
+fn groups_rank_survivors_then_heading_failures_then_blow_ups() {
+    let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(30.0, 0.0, 0.0)]).unwrap();
+    let settings = TrainSettings {
+        population: 6,
+        generations: 2,
+        steps: 100,
+        ..Default::default()
+    };
+    let mut run = Stage2::new(settings, &creature("swimmer-seed2"), &path).unwrap();
+    assert_eq!(run.checktime, 30);
+    // Made-up evaluations: a survivor with a poor number still ranks above a heading
+    // failure with a good one (whose fitness carries P), and that above a blow-up.
+    let made = vec![
+        (0, report(Group::HeadingFailure, 1.0e6 - 50.0)),
+        (1, report(Group::Survivor, 5.0)),
+        (2, report(Group::BlewUp, 2.0e6 - 80.0)),
+        (3, report(Group::Survivor, -3.0)),
+        (4, report(Group::HeadingFailure, 1.0e6 + 2.0)),
+        (5, report(Group::Survivor, 1.0)),
+    ];
+    assert!(run.tell(made).unwrap());
+    let h = &run.history[0];
+    assert_eq!((h.survivors, h.heading_failures, h.blew_up), (3, 2, 1));
+    assert_eq!(h.best, -3.0);
+    assert!(
+        (h.mean - 1.0).abs() < 1e-12,
+        "mean of the survivors: {}",
+        h.mean
+    );
+    let champion = run.champion.as_ref().unwrap();
+    assert_eq!(champion.report.fitness, -3.0);
+    // Equation 13 for the next generation: 100 * (0.7 * 3/6 + 0.3) = 65.
+    assert_eq!(run.checktime, 65);
+    assert_eq!(run.generation, 1);
+    // Elites (20% of 6 = 1): the best survivor's weights lead the new population.
+    assert_eq!(run.population[0], champion.weights);
+}
+
+#[test]
+fn failure_scores_are_p_or_q_plus_the_mean() {
+    // A path far off to the side: the creature is a heading failure at once.
+    let g = creature("swimmer-seed2");
+    let path = Path::new(vec![
+        glam::Vec3::new(0.0, 0.0, 0.0),
+        glam::Vec3::new(0.0, 100.0, 0.0),
+    ])
+    .unwrap();
+    let place = placement(&g, &path, 0.05);
+    let settings = FollowSettings {
+        steps: 400,
+        dt: 0.05,
+        heading_limit: 0.01,
+        check_until: 400,
+        abort: true,
+        stop_at_end: false,
+    };
+    let r = follow(&g, None, &path, &place, &settings, &mut ());
+    assert_eq!(r.group, Group::HeadingFailure);
+    assert!(r.steps < 400);
+    let mean = r.integral / (r.steps as f64 * 0.05);
+    assert!((r.fitness - (1.0e6 + mean)).abs() < 1e-6);
+    // Past the checktime a failure is no longer checked.
+    let late = FollowSettings {
+        check_until: 0,
+        ..settings
+    };
+    assert_eq!(
+        follow(&g, None, &path, &place, &late, &mut ()).group,
+        Group::Survivor
+    );
+}
+
+#[test]
+fn a_creature_makes_progress_along_a_path_straight_ahead() {
+    // Set on the path along its own heading, the creature as evolved (zero brain)
+    // swims along a straight path.
+    let g = creature("swimmer-seed2");
+    let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, 0.0, 20.0)]).unwrap();
+    let place = placement(&g, &path, 0.05);
+    assert!(place.straight_speed > 0.1);
+    let settings = FollowSettings {
+        steps: 600,
+        dt: 0.05,
+        heading_limit: 10.0,
+        check_until: 600,
+        abort: false,
+        stop_at_end: true,
+    };
+    let r = follow(&g, None, &path, &place, &settings, &mut ());
+    assert!(r.progress > 0.3, "{r:?}");
+    assert!(r.mean_path_speed > 0.1, "{r:?}");
+    assert!(r.mean_dmin < 3.0, "{r:?}");
+    // Turned the other way it would not: the placement matters.
+    let back = sim_core::follow::Placement {
+        rotation: (glam::Quat::from_rotation_y(std::f32::consts::PI)
+            * glam::Quat::from_array(place.rotation))
+        .to_array(),
+        ..place
+    };
+    let r2 = follow(&g, None, &path, &back, &settings, &mut ());
+    assert!(r2.progress < r.progress / 2.0, "{r2:?}");
+}
+
+#[test]
+fn a_brain_changes_the_swimming() {
+    let g = creature("swimmer-seed2");
+    let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(20.0, 5.0, 0.0)]).unwrap();
+    let run = Stage2::new(
+        TrainSettings {
+            population: 3,
+            generations: 1,
+            steps: 200,
+            ..Default::default()
+        },
+        &g,
+        &path,
+    )
+    .unwrap();
+    let zero = run.evaluate(&run.population[0], &path);
+    let random = run.evaluate(&run.population[1], &path);
+    assert!(run.population[0].iter().all(|w| *w == 0.0));
+    assert_ne!(zero.integral, random.integral);
+}
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_evoswim")
+}
+
+#[test]
+fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields() {
+    let dir = std::env::temp_dir().join(format!("evoswim-stage2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let creature = format!(
+        "{}/../public/creatures/swimmer-seed2.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let path = format!(
+        "{}/../public/paths/s-curve.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut outs = Vec::new();
+    for t in ["1", "2"] {
+        let out = dir.join(format!("f{t}.json"));
+        let o = Command::new(bin())
+            .args([
+                "train",
+                "--creature",
+                &creature,
+                "--path",
+                &path,
+                "--seed",
+                "4",
+                "--population",
+                "8",
+                "--generations",
+                "2",
+                "--steps",
+                "150",
+                "--threads",
+                t,
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for k in [
+            "best_fitness",
+            "survivors",
+            "generations",
+            "seconds",
+            "history",
+        ] {
+            assert!(r.get(k).is_some(), "train lacks {k}");
+        }
+        assert!(r["history"][0].get("survivors").is_some());
+        let g = Genotype::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert!(g.brain.is_some());
+        outs.push((r["history"].clone(), g.brain));
+    }
+    assert_eq!(outs[0], outs[1]);
+    let o = Command::new(bin())
+        .args(["follow", "--creature"])
+        .arg(dir.join("f1.json"))
+        .args(["--path", &path, "--steps", "100"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "mean_dmin",
+        "max_dmin",
+        "progress",
+        "mean_path_speed",
+        "heading_failure",
+        "blew_up",
+        "steps",
+        "body_length",
+    ] {
+        assert!(r.get(k).is_some(), "follow lacks {k}");
+    }
+    assert_eq!(r["brain"], true);
+}
+
+#[test]
+fn bad_paths_and_brains_are_refused() {
+    let dir = std::env::temp_dir().join(format!("evoswim-stage2-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let creature = format!(
+        "{}/../public/creatures/swimmer-seed2.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let bad_path = dir.join("bad-path.json");
+    std::fs::write(
+        &bad_path,
+        r#"{"format":"evoswim-path","version":1,"points":[[0,0,0]]}"#,
+    )
+    .unwrap();
+    let mut g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&creature).unwrap()).unwrap();
+    g["brain"] = serde_json::json!({"hidden": 3, "weights": [0.0, 1.0]});
+    let bad_brain = dir.join("bad-brain.json");
+    std::fs::write(&bad_brain, g.to_string()).unwrap();
+    let path = format!("{}/../public/paths/spiral.json", env!("CARGO_MANIFEST_DIR"));
+    for (args, needle) in [
+        (
+            vec![
+                "follow",
+                "--creature",
+                &creature,
+                "--path",
+                bad_path.to_str().unwrap(),
+            ],
+            "points",
+        ),
+        (
+            vec![
+                "follow",
+                "--creature",
+                bad_brain.to_str().unwrap(),
+                "--path",
+                &path,
+            ],
+            "brain.weights",
+        ),
+        (vec!["follow", "--creature", &creature], "--path"),
+        (
+            vec![
+                "train",
+                "--creature",
+                &creature,
+                "--path",
+                &path,
+                "--out",
+                "/tmp/x.json",
+            ],
+            "--seed",
+        ),
+    ] {
+        let o = Command::new(bin()).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.starts_with("error: ") && err.lines().count() == 1 && err.contains(needle),
+            "{err}"
+        );
+    }
+}
