@@ -116,6 +116,199 @@ pub trait Observer {
 }
 impl Observer for () {}
 
+/// A creature with its brain on a path, stepped one step at a time (the page draws
+/// it; `follow` runs it to the end).
+pub struct Follower {
+    swimmer: Swimmer,
+    net: Network,
+    path: Path,
+    central: usize,
+    dofs: usize,
+    gene_duration: f32,
+    body_length: f32,
+    input: Vec<f32>,
+    output: Vec<f32>,
+    target: Vec3,
+    heading_limit: f32,
+    check_until: u32,
+    integral: f64,
+    sum_d: f64,
+    max_d: f64,
+    sum_vt: f64,
+    reached: f32,
+    heading_failure: bool,
+    steps: u32,
+}
+
+impl Follower {
+    /// Sets `g` on `path` by its own heading (`placement`), with its brain or none.
+    pub fn new(g: &Genotype, path: Path) -> Follower {
+        let place = placement(g, &path, 0.05);
+        let body_length = develop(g).body_length;
+        let settings = FollowSettings {
+            steps: u32::MAX,
+            dt: 0.05,
+            heading_limit: HEADING_LIMIT_BODY_LENGTHS * body_length,
+            check_until: u32::MAX,
+            abort: false,
+            stop_at_end: false,
+        };
+        Follower::with(g, g.brain.as_ref(), path, &place, &settings)
+    }
+
+    pub fn with(
+        g: &Genotype,
+        brain: Option<&BrainGene>,
+        path: Path,
+        place: &Placement,
+        settings: &FollowSettings,
+    ) -> Follower {
+        let ph = develop(g).placed(Quat::from_array(place.rotation).normalize(), path.points[0]);
+        let body_length = ph.body_length;
+        let central = ph.central;
+        let dofs = ph.dofs();
+        let swimmer = Swimmer::from_phenotype(
+            ph,
+            &WorldSettings {
+                dt: settings.dt,
+                ..Default::default()
+            },
+        );
+        let zero;
+        let gene = match brain {
+            Some(b) => b,
+            None => {
+                let hidden = crate::brain::inputs(dofs);
+                zero = BrainGene {
+                    hidden,
+                    weights: vec![0.0; crate::brain::chromosome_length(dofs, hidden)],
+                };
+                &zero
+            }
+        };
+        let net = Network::new(dofs, gene).expect("a validated brain fits its body");
+        Follower {
+            input: vec![0.0; net.n_in],
+            output: vec![0.0; net.n_out],
+            net,
+            target: path.points[0],
+            path,
+            central,
+            dofs,
+            gene_duration: g.cycle_duration,
+            body_length,
+            swimmer,
+            heading_limit: settings.heading_limit,
+            check_until: settings.check_until,
+            integral: 0.0,
+            sum_d: 0.0,
+            max_d: 0.0,
+            sum_vt: 0.0,
+            reached: 0.0,
+            heading_failure: false,
+            steps: 0,
+        }
+    }
+
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.swimmer
+    }
+
+    pub fn target(&self) -> Vec3 {
+        self.target
+    }
+
+    pub fn outputs(&self) -> &[f32] {
+        &self.output
+    }
+
+    /// True once the far end of the path has been reached.
+    pub fn at_end(&self) -> bool {
+        self.reached as f64 >= self.path.length() as f64 - 1e-3
+    }
+
+    /// One step: target, brain, physics, equation 11. False if it blew up.
+    pub fn step(&mut self) -> bool {
+        let s = &mut self.swimmer;
+        let c = s.com();
+        let v = s.com_velocity();
+        let (target, _) = self.path.target(c, v);
+        self.target = target;
+        let frame = s.part_rotation(self.central).inverse();
+        self.input[..3].copy_from_slice(&(frame * (target - c)).normalize_or_zero().to_array());
+        self.input[3..6].copy_from_slice(&(frame * v).normalize_or_zero().to_array());
+        self.input[6..].copy_from_slice(&self.output);
+        self.net.forward(&self.input, &mut self.output);
+        if s.at_cycle_start() && s.motor_count() == self.dofs {
+            let (n, o) = (self.dofs, &self.output);
+            s.set_modulation(Modulation {
+                scale: o[..n].iter().map(|o| 1.0 + o).collect(),
+                shift: o[n..2 * n].iter().map(|o| 0.5 * o).collect(),
+                duration: (self.gene_duration * (1.0 + 0.5 * o[2 * n])).clamp(0.3, 1.2),
+            });
+        }
+        if s.step().is_err() {
+            return false;
+        }
+        self.steps += 1;
+        let dt = s.settings().dt;
+        let (c1, v1) = (s.com(), s.com_velocity());
+        let near = self.path.nearest(c1);
+        let d_min = near.distance as f64;
+        let v_t = v1.dot(self.path.direction(near.segment)) as f64;
+        let a_t = ((v1 - v) / dt).dot((target - c).normalize_or_zero()) as f64;
+        self.integral += (K1 * d_min - K2 * v_t - K3 * a_t) * dt as f64;
+        self.sum_d += d_min;
+        self.max_d = self.max_d.max(d_min);
+        self.sum_vt += v_t;
+        self.reached =
+            self.path
+                .advance(self.reached, c1, self.body_length, 3.0 * self.body_length);
+        if self.steps <= self.check_until && near.distance > self.heading_limit {
+            self.heading_failure = true;
+        }
+        true
+    }
+
+    /// The report so far; `group` from how the run ended.
+    pub fn report_as(&self, group: Group) -> FollowReport {
+        let dt = self.swimmer.settings().dt as f64;
+        let n = self.steps.max(1) as f64;
+        let mean_rate = if self.steps > 0 {
+            self.integral / (self.steps as f64 * dt)
+        } else {
+            0.0
+        };
+        let fitness = match group {
+            Group::Survivor => self.integral,
+            Group::HeadingFailure => P_HEADING + mean_rate,
+            Group::BlewUp => Q_BLOW_UP + mean_rate,
+        };
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        FollowReport {
+            fitness: finite(fitness),
+            group,
+            integral: finite(self.integral),
+            steps: self.steps,
+            mean_dmin: finite(self.sum_d / n),
+            max_dmin: finite(self.max_d),
+            progress: finite(self.reached as f64 / self.path.length() as f64).clamp(0.0, 1.0),
+            mean_path_speed: finite(self.sum_vt / n),
+            heading_failure: self.heading_failure || group == Group::HeadingFailure,
+            blew_up: group == Group::BlewUp,
+            body_length: self.body_length,
+        }
+    }
+
+    pub fn report(&self) -> FollowReport {
+        self.report_as(if self.swimmer.blew_up() {
+            Group::BlewUp
+        } else {
+            Group::Survivor
+        })
+    }
+}
+
 /// Runs `g` with `brain` (none: the zero brain, the creature as evolved) along `path`.
 pub fn follow(
     g: &Genotype,
@@ -125,111 +318,112 @@ pub fn follow(
     settings: &FollowSettings,
     observer: &mut dyn Observer,
 ) -> FollowReport {
-    let start = path.points[0];
-    let ph = develop(g).placed(Quat::from_array(place.rotation).normalize(), start);
-    let body_length = ph.body_length;
-    let central = ph.central;
-    let dofs = ph.dofs();
-    let mut s = Swimmer::from_phenotype(
-        ph,
-        &WorldSettings {
-            dt: settings.dt,
-            ..Default::default()
-        },
-    );
-    let zero;
-    let gene = match brain {
-        Some(b) => b,
-        None => {
-            let hidden = crate::brain::inputs(dofs);
-            zero = BrainGene {
-                hidden,
-                weights: vec![0.0; crate::brain::chromosome_length(dofs, hidden)],
-            };
-            &zero
+    let mut f = Follower::with(g, brain, path.clone(), place, settings);
+    for _ in 0..settings.steps {
+        if !f.step() {
+            return f.report_as(Group::BlewUp);
         }
-    };
-    let mut net = Network::new(dofs, gene).expect("a validated brain fits its body");
-    let gene_duration = g.cycle_duration;
-    let mut input = vec![0.0f32; net.n_in];
-    let mut output = vec![0.0f32; net.n_out];
-    let dt = settings.dt as f64;
-    let (mut integral, mut sum_d, mut max_d, mut sum_vt, mut furthest) =
-        (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let mut group = Group::Survivor;
-    let mut reached = 0.0f32;
-    let mut heading_failure = false;
-    let mut steps = 0u32;
-    for step in 0..settings.steps {
-        let c = s.com();
-        let v = s.com_velocity();
-        let (target, _) = path.target(c, v);
-        let frame = s.part_rotation(central).inverse();
-        let to_target = frame * (target - c);
-        let heading = frame * v;
-        input[..3].copy_from_slice(&to_target.normalize_or_zero().to_array());
-        input[3..6].copy_from_slice(&heading.normalize_or_zero().to_array());
-        input[6..].copy_from_slice(&output);
-        net.forward(&input, &mut output);
-        if s.at_cycle_start() && s.motor_count() == dofs {
-            let n = dofs;
-            s.set_modulation(Modulation {
-                scale: output[..n].iter().map(|o| 1.0 + o).collect(),
-                shift: output[n..2 * n].iter().map(|o| 0.5 * o).collect(),
-                duration: (gene_duration * (1.0 + 0.5 * output[2 * n])).clamp(0.3, 1.2),
-            });
+        observer.step(&f.swimmer, f.target, &f.output);
+        if settings.abort && f.heading_failure {
+            return f.report_as(Group::HeadingFailure);
         }
-        observer.step(&s, target, &output);
-        if s.step().is_err() {
-            group = Group::BlewUp;
-            break;
-        }
-        steps = step + 1;
-        let (c1, v1) = (s.com(), s.com_velocity());
-        let near = path.nearest(c1);
-        let d_min = near.distance as f64;
-        let v_t = v1.dot(path.direction(near.segment)) as f64;
-        let a_t = ((v1 - v) / settings.dt).dot((target - c).normalize_or_zero()) as f64;
-        integral += (K1 * d_min - K2 * v_t - K3 * a_t) * dt;
-        sum_d += d_min;
-        max_d = max_d.max(d_min);
-        sum_vt += v_t;
-        reached = path.advance(reached, c1, body_length, 3.0 * body_length);
-        furthest = reached as f64;
-        if steps <= settings.check_until && near.distance > settings.heading_limit {
-            heading_failure = true;
-            if settings.abort {
-                group = Group::HeadingFailure;
-                break;
-            }
-        }
-        if settings.stop_at_end && furthest >= path.length() as f64 - 1e-3 {
+        if settings.stop_at_end && f.at_end() {
             break;
         }
     }
-    let n = steps.max(1) as f64;
-    let mean_rate = if steps > 0 {
-        integral / (steps as f64 * dt)
+    f.report_as(Group::Survivor)
+}
+
+/// A heading failure: the centre of mass this many body lengths from the path.
+pub const HEADING_LIMIT_BODY_LENGTHS: f32 = 3.0;
+
+/// The settings of `evoswim follow`: without `steps`, long enough to swim the whole
+/// path at the creature's straight speed twice over (200 to 50,000 steps).
+pub fn report_settings(
+    g: &Genotype,
+    path: &Path,
+    steps: Option<u32>,
+) -> Result<(FollowSettings, Placement), crate::error::InputError> {
+    let dt = 0.05;
+    if let Some(n) = steps {
+        crate::swim::check_steps(n)?;
+    }
+    let place = placement(g, path, dt);
+    let body_length = develop(g).body_length;
+    let auto = if place.straight_speed > 1e-3 {
+        (2.0 * path.length() as f64 / place.straight_speed as f64 / dt as f64).ceil() as u64
     } else {
-        0.0
+        20_000
     };
-    let fitness = match group {
-        Group::Survivor => integral,
-        Group::HeadingFailure => P_HEADING + mean_rate,
-        Group::BlewUp => Q_BLOW_UP + mean_rate,
-    };
-    let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
-    FollowReport {
-        fitness: finite(fitness),
-        group,
-        integral: finite(integral),
-        steps,
-        mean_dmin: finite(sum_d / n),
-        max_dmin: finite(max_d),
-        progress: finite(furthest / path.length() as f64).clamp(0.0, 1.0),
-        mean_path_speed: finite(sum_vt / n),
-        heading_failure: heading_failure || group == Group::HeadingFailure,
-        blew_up: group == Group::BlewUp,
-        body_length,
+    let steps = steps.unwrap_or(auto.clamp(200, 50_000) as u32);
+    Ok((
+        FollowSettings {
+            steps,
+            dt,
+            heading_limit: HEADING_LIMIT_BODY_LENGTHS * body_length,
+            check_until: steps,
+            abort: false,
+            stop_at_end: true,
+        },
+        place,
+    ))
+}
+
+/// The JSON `evoswim follow` prints (and `follow:wasm`), the same bytes from both.
+pub fn report_json(
+    r: &FollowReport,
+    g: &Genotype,
+    path: &Path,
+    place: &Placement,
+    settings: &FollowSettings,
+) -> String {
+    let mut v = serde_json::to_value(r).expect("serialises");
+    v["brain"] = serde_json::json!(g.brain.is_some());
+    v["path_length"] = serde_json::json!(path.length());
+    v["straight_speed"] = serde_json::json!(place.straight_speed);
+    v["steps_asked"] = serde_json::json!(settings.steps);
+    v["heading_limit"] = serde_json::json!(settings.heading_limit);
+    serde_json::to_string_pretty(&v).expect("serialises")
+}
+
+/// Everything a pool worker needs to evaluate brains of one stage-2 generation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvalContext {
+    pub creature: Genotype,
+    pub path_points: Vec<[f32; 3]>,
+    pub placement: Placement,
+    pub settings: FollowSettings,
+    pub hidden: usize,
+}
+
+impl EvalContext {
+    pub fn evaluate(&self, weights: &[f32]) -> Result<FollowReport, crate::error::InputError> {
+        let path = Path::new(self.path_points.iter().map(|p| Vec3::from(*p)).collect())?;
+        let dofs = develop(&self.creature).dofs();
+        if weights.len() != crate::brain::chromosome_length(dofs, self.hidden) {
+            return Err(crate::error::InputError::new(
+                "weights",
+                "do not fit the creature",
+            ));
+        }
+        let brain = BrainGene {
+            hidden: self.hidden,
+            weights: weights.to_vec(),
+        };
+        Ok(follow(
+            &self.creature,
+            Some(&brain),
+            &path,
+            &self.placement,
+            &self.settings,
+            &mut (),
+        ))
     }
+}
+
+/// A report of individual `index`, as it crosses a worker boundary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScoredReport {
+    pub index: usize,
+    pub report: FollowReport,
 }

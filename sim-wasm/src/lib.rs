@@ -224,3 +224,182 @@ impl Evolution {
             .map(|c| serde_json::to_string(&c.evaluation).expect("serialises"))
     }
 }
+
+use sim_core::follow::{follow, FollowReport};
+use sim_core::ga::stage2::{Stage2, TrainSettings};
+use sim_core::path::Path;
+
+/// `evoswim follow` through the wasm build: the same JSON fields as the native
+/// command's report (`FollowReport`), for `npm run follow:wasm`.
+#[wasm_bindgen]
+pub fn follow_json(
+    genome_json: &str,
+    path_json: &str,
+    steps: Option<u32>,
+) -> Result<String, JsError> {
+    let g = Genotype::from_json(genome_json).map_err(err)?;
+    let path = Path::from_json(path_json).map_err(err)?;
+    let (settings, place) = sim_core::follow::report_settings(&g, &path, steps).map_err(err)?;
+    let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
+    Ok(sim_core::follow::report_json(
+        &r, &g, &path, &place, &settings,
+    ))
+}
+
+/// Stage 2's GA, ask/tell, for the coordinator worker. Call `free()`.
+#[wasm_bindgen]
+pub struct Training(Stage2);
+
+#[wasm_bindgen]
+impl Training {
+    /// `settings_json`: `TrainSettings` (missing fields take the paper's values);
+    /// the creature (its brain, if any, is ignored) and the path as JSON.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        settings_json: &str,
+        genome_json: &str,
+        path_json: &str,
+    ) -> Result<Training, JsError> {
+        let settings: TrainSettings = sim_core::error::parse_json(settings_json).map_err(err)?;
+        let g = Genotype::from_json(genome_json).map_err(err)?;
+        let path = Path::from_json(path_json).map_err(err)?;
+        Stage2::new(settings, &g, &path).map(Training).map_err(err)
+    }
+
+    pub fn from_state(state_json: &str) -> Result<Training, JsError> {
+        Stage2::from_json(state_json).map(Training).map_err(err)
+    }
+
+    pub fn state_json(&self) -> String {
+        self.0.to_json()
+    }
+
+    /// The indices still to evaluate in this generation, as a JSON array.
+    pub fn ask_json(&self) -> String {
+        let idx: Vec<usize> = self.0.ask().into_iter().map(|(i, _)| i).collect();
+        serde_json::to_string(&idx).expect("serialises")
+    }
+
+    /// The weight vector of individual `index`.
+    pub fn weights(&self, index: usize) -> Vec<f32> {
+        self.0.population.get(index).cloned().unwrap_or_default()
+    }
+
+    /// What a pool worker needs to evaluate this generation's brains:
+    /// pass it to `evaluate_brain` with a weight vector.
+    pub fn context_json(&self) -> String {
+        serde_json::to_string(&sim_core::follow::EvalContext {
+            creature: self.0.creature.clone(),
+            path_points: self.0.path_points.clone(),
+            placement: self.0.placement,
+            settings: self.0.follow_settings(),
+            hidden: self.0.hidden,
+        })
+        .expect("serialises")
+    }
+
+    /// `[{"index": i, "report": {...}}]`; true when a generation ended.
+    pub fn tell_json(&mut self, results_json: &str) -> Result<bool, JsError> {
+        let told: Vec<sim_core::follow::ScoredReport> =
+            sim_core::error::parse_json(results_json).map_err(err)?;
+        self.0
+            .tell(told.into_iter().map(|t| (t.index, t.report)).collect())
+            .map_err(err)
+    }
+
+    pub fn generation(&self) -> u32 {
+        self.0.generation
+    }
+
+    pub fn generations(&self) -> u32 {
+        self.0.settings.generations
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.0.is_done()
+    }
+
+    /// `[{generation, best, mean, survivors, heading_failures, blew_up, checktime}]`.
+    pub fn history_json(&self) -> String {
+        serde_json::to_string(&self.0.history).expect("serialises")
+    }
+
+    /// The creature with the best brain so far, as genome JSON, or undefined.
+    pub fn champion_genome_json(&self) -> Option<String> {
+        self.0.champion_genotype().map(|g| g.to_json())
+    }
+}
+
+/// One stage-2 evaluation for a pool worker: `context_json` from
+/// `Training.context_json()`, and the weights. Returns the report JSON.
+#[wasm_bindgen]
+pub fn evaluate_brain(context_json: &str, weights: &[f32]) -> Result<String, JsError> {
+    let ctx: sim_core::follow::EvalContext =
+        sim_core::error::parse_json(context_json).map_err(err)?;
+    let r: FollowReport = ctx.evaluate(weights).map_err(err)?;
+    Ok(serde_json::to_string(&r).expect("serialises"))
+}
+
+/// A creature with its brain swimming a path, for drawing. Call `free()`.
+#[wasm_bindgen]
+pub struct Follower(sim_core::follow::Follower);
+
+#[wasm_bindgen]
+impl Follower {
+    #[wasm_bindgen(constructor)]
+    pub fn new(genome_json: &str, path_json: &str) -> Result<Follower, JsError> {
+        let g = Genotype::from_json(genome_json).map_err(err)?;
+        let path = Path::from_json(path_json).map_err(err)?;
+        Ok(Follower(sim_core::follow::Follower::new(&g, path)))
+    }
+
+    /// Advances `n` steps; false once blown up.
+    pub fn step(&mut self, n: u32) -> bool {
+        (0..n).all(|_| self.0.step())
+    }
+
+    pub fn body_parts(&self) -> u32 {
+        self.0.swimmer().body_parts() as u32
+    }
+
+    pub fn central_body(&self) -> u32 {
+        self.0.swimmer().central_body() as u32
+    }
+
+    pub fn shapes(&self) -> Vec<f32> {
+        self.0.swimmer().shapes()
+    }
+
+    /// 7 floats per part, as `Swimmer.poses()`.
+    pub fn poses(&self) -> Vec<f32> {
+        self.0.swimmer().poses()
+    }
+
+    pub fn com(&self) -> Vec<f32> {
+        self.0.swimmer().com().to_array().to_vec()
+    }
+
+    /// The current target point (Figure 7).
+    pub fn target(&self) -> Vec<f32> {
+        self.0.target().to_array().to_vec()
+    }
+
+    /// The brain's latest outputs: per DOF the scale outputs, then the phase outputs,
+    /// then the duration output, each in (-1, 1).
+    pub fn outputs(&self) -> Vec<f32> {
+        self.0.outputs().to_vec()
+    }
+
+    pub fn steps(&self) -> u32 {
+        self.0.swimmer().steps_done()
+    }
+
+    pub fn blew_up(&self) -> bool {
+        self.0.swimmer().blew_up()
+    }
+
+    /// The follow report so far, as JSON.
+    pub fn report_json(&self) -> String {
+        serde_json::to_string(&self.0.report()).expect("serialises")
+    }
+}

@@ -96,3 +96,43 @@ function writeTemp(name: string, text: string): string {
   writeFileSync(file, text);
   return file;
 }
+
+describe('follow and bench: native CLI and wasm under Node', () => {
+  const FOLLOW_WASM = join(ROOT, 'scripts', 'follow-wasm.mjs');
+  const BENCH_WASM = join(ROOT, 'scripts', 'bench-wasm.mjs');
+  const swimmer = join(ROOT, 'public', 'creatures', 'swimmer-seed2.json');
+
+  for (const path of ['s-curve', 'heart']) {
+    it(`prints the same follow JSON on ${path}`, () => {
+      const file = join(ROOT, 'public', 'paths', `${path}.json`);
+      const args = ['--creature', swimmer, '--path', file, '--steps', '150'];
+      const want = native(['follow', ...args]);
+      const got = spawnSync(process.execPath, [FOLLOW_WASM, ...args], { cwd: ROOT, encoding: 'utf8' });
+      expect(got.status, got.stderr).toBe(0);
+      expect(got.stdout).toBe(want);
+      const r = JSON.parse(got.stdout);
+      for (const k of ['mean_dmin', 'max_dmin', 'progress', 'mean_path_speed', 'heading_failure', 'blew_up', 'steps', 'body_length']) {
+        expect(r).toHaveProperty(k);
+      }
+    });
+  }
+
+  it('refuses a bad path with one error line and exit 2', () => {
+    const bad = join(dir, 'bad-path.json');
+    writeFileSync(bad, '{"format":"evoswim-path","version":1,"points":[[0,0,0]]}');
+    const got = spawnSync(process.execPath, [FOLLOW_WASM, '--creature', swimmer, '--path', bad], { cwd: ROOT, encoding: 'utf8' });
+    expect(got.status).toBe(2);
+    expect(got.stderr.trim().split('\n')).toHaveLength(1);
+    expect(got.stderr).toMatch(/^error: .*points/);
+  });
+
+  it('bench prints the contract fields on its last line', () => {
+    const got = spawnSync(process.execPath, [BENCH_WASM, '--evals', '2', '--steps', '50'], { cwd: ROOT, encoding: 'utf8' });
+    expect(got.status, got.stderr).toBe(0);
+    const last = JSON.parse(got.stdout.trim().split('\n').pop() ?? '{}');
+    for (const k of ['micros_per_step', 'steps_per_second', 'evals_per_second', 'body_parts', 'dofs', 'threads']) {
+      expect(Number.isFinite(last[k])).toBe(true);
+    }
+    expect(last.body_parts).toBe(5);
+  });
+});

@@ -60,7 +60,7 @@ impl Default for TrainSettings {
             dt: 0.05,
             hidden_factor: 1.0,
             alpha: 0.3,
-            heading_limit_body_lengths: 3.0,
+            heading_limit_body_lengths: crate::follow::HEADING_LIMIT_BODY_LENGTHS,
             elite_fraction: 0.2,
             copy_rate: 0.3,
             crossover_rate: 0.6,

@@ -471,7 +471,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
 
 /// How well a creature (with its brain, if it has one) follows a path.
 fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
-    use sim_core::follow::{follow, placement, FollowSettings};
+    use sim_core::follow::{follow, report_json, report_settings};
     let a = Args::parse(
         raw,
         &["--creature", "--path", "--steps", "--trace"],
@@ -481,27 +481,12 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
     let path_file = a.required("--path")?;
     let creature = load_genome(creature_file)?;
     let path = load_path(path_file)?;
-    let dt = 0.05;
-    let place = placement(&creature, &path, dt);
-    let body_length = sim_core::development::develop(&creature).body_length;
-    // Long enough to swim the whole path at the creature's straight speed, twice over.
-    let auto = if place.straight_speed > 1e-3 {
-        (2.0 * path.length() / place.straight_speed / dt).ceil() as u64
-    } else {
-        20_000
-    };
     let steps = match a.get("--steps") {
-        Some(_) => a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
-        None => auto.clamp(200, 50_000) as u32,
+        Some(_) => Some(a.u32_in("--steps", 1000, 1, MAX_STEPS)?),
+        None => None,
     };
-    let settings = FollowSettings {
-        steps,
-        dt,
-        heading_limit: 3.0 * body_length,
-        check_until: steps,
-        abort: false,
-        stop_at_end: true,
-    };
+    let (settings, place) =
+        report_settings(&creature, &path, steps).map_err(|e| Failure::Input(e.to_string()))?;
     struct Trace(Option<String>);
     impl sim_core::follow::Observer for Trace {
         fn step(&mut self, s: &sim_core::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
@@ -536,11 +521,5 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
     if let (Some(p), Some(buf)) = (a.get("--trace"), trace.0) {
         write_file(p, &buf)?;
     }
-    let mut v = serde_json::to_value(&report).expect("serialises");
-    v["brain"] = serde_json::json!(creature.brain.is_some());
-    v["path_length"] = serde_json::json!(path.length());
-    v["straight_speed"] = serde_json::json!(place.straight_speed);
-    v["steps_asked"] = serde_json::json!(steps);
-    v["heading_limit"] = serde_json::json!(settings.heading_limit);
-    Ok(to_json(v))
+    Ok(report_json(&report, &creature, &path, &place, &settings))
 }

@@ -1,0 +1,42 @@
+#!/usr/bin/env node
+// `evoswim follow` through the WebAssembly build under Node (contract):
+//   npm run --silent follow:wasm -- --creature FILE --path FILE [--steps N]
+// Prints the same JSON as the native command, bit for bit. Bad input: one line
+// `error: <file or flag>: <message>` on stderr, exit 2.
+import { UsageError, oneLine, parseFlags, parseSteps } from './lib/args.mjs';
+import { readCreature } from './lib/files.mjs';
+import { loadPkg } from './lib/wasm-node.mjs';
+
+async function main(argv) {
+  const flags = parseFlags(argv, ['--creature', '--path', '--steps'], ['--quiet']);
+  const creature = flags.get('--creature');
+  if (creature === undefined) throw new UsageError('--creature', 'required');
+  const path = flags.get('--path');
+  if (path === undefined) throw new UsageError('--path', 'required');
+  const steps = flags.has('--steps') ? parseSteps(flags.get('--steps')) : undefined;
+  const genome = readCreature(creature);
+  const pathText = readCreature(path);
+  const pkg = await loadPkg();
+  try {
+    pkg.validate_genome_json(genome);
+  } catch (e) {
+    throw new UsageError(creature, e instanceof Error ? e.message : String(e));
+  }
+  let json;
+  try {
+    json = pkg.follow_json(genome, pathText, steps);
+  } catch (e) {
+    throw new UsageError(path, e instanceof Error ? e.message : String(e));
+  }
+  process.stdout.write(`${json}\n`);
+}
+
+main(process.argv.slice(2)).catch((e) => {
+  if (e instanceof UsageError) {
+    process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
+    process.exitCode = 2;
+  } else {
+    process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
+    process.exitCode = 1;
+  }
+});
