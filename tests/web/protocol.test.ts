@@ -4,14 +4,22 @@ import { assertNever, errorText, transferables, type Message } from '../../web/s
 describe('protocol', () => {
   it('transfers the poses buffer of a poses message', () => {
     const poses = new Float32Array(14);
-    const msg: Message = { type: 'poses', poses, com: [0, 0, 0], time: 0, steps: 0, fitness: 0, distance: 0, blewUp: false };
+    const msg: Message = { type: 'poses', poses, com: [0, 0, 0], time: 0, steps: 0, fitness: 0, distance: 0, blewUp: false, target: null, trail: null, follow: null };
     expect(transferables(msg)).toEqual([poses.buffer]);
+  });
+
+  it('transfers the target and trail of a poses message while following a path', () => {
+    const poses = new Float32Array(14);
+    const target = new Float32Array(3);
+    const trail = new Float32Array(6);
+    const msg: Message = { type: 'poses', poses, com: [0, 0, 0], time: 0, steps: 20, fitness: 0, distance: 0, blewUp: false, target, trail, follow: { progress: 0.1, meanDmin: 0.2 } };
+    expect(transferables(msg)).toEqual([poses.buffer, target.buffer, trail.buffer]);
   });
 
   it('transfers both buffers of a loaded message, once each', () => {
     const shapes = new Float32Array(4);
     const poses = new Float32Array(14);
-    const msg: Message = { type: 'loaded', genome: '{}', shapes, centralBody: 0, bodyParts: 2, poses, com: [0, 0, 0] };
+    const msg: Message = { type: 'loaded', genome: '{}', shapes, centralBody: 0, bodyParts: 2, poses, com: [0, 0, 0], target: null };
     expect(transferables(msg)).toEqual([shapes.buffer, poses.buffer]);
     const shared = new Float32Array(18);
     const views: Message = { ...msg, shapes: shared.subarray(0, 4), poses: shared.subarray(4) };
@@ -34,6 +42,12 @@ describe('protocol', () => {
       { type: 'eval-ready' },
       { type: 'eval-results', batch: 1, results: [{ index: 0, evaluation: '{}' }] },
       { type: 'eval-error', batch: null, message: 'x' },
+      { type: 'follow', genome: '{}', path: '{}' },
+      { type: 'train-start', settings: { seed: 1, population: 6, generations: 2, steps: 100 }, genome: '{}', path: '{}', workers: 2 },
+      { type: 'train-stop' },
+      { type: 'train-progress', run: 1, generation: 0, evaluated: 1, toEvaluate: 6, workers: 2 },
+      { type: 'train-error', message: 'x', workers: 1 },
+      { type: 'eval-brains', batch: 1, context: '{}', items: [] },
     ];
     for (const msg of plain) expect(transferables(msg)).toEqual([]);
   });

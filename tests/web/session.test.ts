@@ -135,3 +135,74 @@ describe('the worker session', () => {
     expect(s.handle({ type: 'frame', steps: 1 })).toBeNull();
   });
 });
+
+describe('the session following a path', () => {
+  /** Moves 0.01 m along +x a step; the target runs 1 m ahead of it. */
+  class FakeFollower {
+    readonly bodyParts = 1;
+    readonly centralBody = 0;
+    n = 0;
+    freed = false;
+    shapes(): Float32Array {
+      return new Float32Array([0.1, 0.5]);
+    }
+    step(k: number): boolean {
+      this.n += k;
+      return true;
+    }
+    poses(): Float32Array {
+      return new Float32Array([0.01 * this.n, 0, 0, 0, 0, 0, 1]);
+    }
+    com(): Vec3 {
+      return [0.01 * this.n, 0, 0];
+    }
+    target(): Float32Array {
+      return new Float32Array([0.01 * this.n + 1, 0, 0]);
+    }
+    steps(): number {
+      return this.n;
+    }
+    blewUp(): boolean {
+      return false;
+    }
+    reportJson(): string {
+      return JSON.stringify({ fitness: -this.n, progress: this.n / 1000, mean_dmin: 0.5 });
+    }
+    free(): void {
+      this.freed = true;
+    }
+  }
+
+  it('loads a follower, sends the target, and leaves a dot at every 10th step', () => {
+    const made: FakeFollower[] = [];
+    const session = new Session({
+      makeSwimmer: () => {
+        throw new Error('not this one');
+      },
+      makeFollower: () => {
+        const f = new FakeFollower();
+        made.push(f);
+        return f;
+      },
+      randomGenome: () => '{}',
+    });
+    const loaded = session.handle({ type: 'follow', genome: '{"g":1}', path: '{}' });
+    expect(loaded?.type).toBe('loaded');
+    if (loaded?.type !== 'loaded') return;
+    expect([...(loaded.target ?? [])]).toEqual([1, 0, 0]);
+    const a = session.handle({ type: 'frame', steps: 7 });
+    const b = session.handle({ type: 'frame', steps: 25 });
+    if (a?.type !== 'poses' || b?.type !== 'poses') throw new Error('poses expected');
+    expect(a.trail?.length).toBe(0);
+    // Steps 8 to 32 pass 10, 20 and 30.
+    expect([...(b.trail ?? [])].map((x) => Math.round(x * 100) / 100)).toEqual([0.1, 0, 0, 0.2, 0, 0, 0.3, 0, 0]);
+    expect(b.steps).toBe(32);
+    expect(b.target?.[0]).toBeCloseTo(1.32, 5);
+    expect(b.follow).toEqual({ progress: 0.032, meanDmin: 0.5 });
+    // Swimming straight again frees the follower and sends no target.
+    const none = new Session({ makeSwimmer: () => { throw new Error('bad genome'); }, randomGenome: () => '{}' });
+    expect(() => none.handle({ type: 'follow', genome: '{}', path: '{}' })).toThrow(/cannot follow/);
+    session.close();
+    expect(made[0]?.freed).toBe(true);
+  });
+});

@@ -230,3 +230,160 @@ export class Evolution {
     this.#raw = null;
   }
 }
+
+// ---------------------------------------------------------------------------
+// Stage 2: following a path.
+
+/** One generation of stage 2 (`Training.history_json()`, and the native `train`'s `history`); lower is better. */
+export interface TrainStats {
+  generation: number;
+  best: number;
+  mean: number;
+  survivors: number;
+  heading_failures: number;
+  blew_up: number;
+  checktime: number;
+}
+
+/**
+ * One stage-2 evaluation, as the exact JSON text the core wrote (told back to
+ * `Training` unchanged). `context` is `Training.contextJson()`. Pure.
+ */
+export function evaluateBrain(context: string, weights: Float32Array): string {
+  return pkg.evaluate_brain(context, weights);
+}
+
+/** `evoswim follow` through the wasm build, as JSON text. */
+export function followJson(genome: string, path: string, steps?: number): string {
+  return pkg.follow_json(genome, path, steps ?? null);
+}
+
+/** A creature (with its brain, if the genome has one) swimming a path. Owns wasm memory: call `free()`. */
+export class Follower {
+  #raw: pkg.Follower | null;
+  readonly bodyParts: number;
+  readonly centralBody: number;
+
+  /** Throws an Error with a one-line message for a bad genome or path. */
+  constructor(genome: string, path: string) {
+    this.#raw = new pkg.Follower(genome, path);
+    this.bodyParts = this.#raw.body_parts();
+    this.centralBody = this.#raw.central_body();
+  }
+
+  get #live(): pkg.Follower {
+    if (!this.#raw) throw new Error('Follower used after free()');
+    return this.#raw;
+  }
+
+  shapes(): Float32Array {
+    return this.#live.shapes();
+  }
+
+  step(n: number): boolean {
+    return this.#live.step(n);
+  }
+
+  poses(): Float32Array {
+    return this.#live.poses();
+  }
+
+  com(): [number, number, number] {
+    const c = this.#live.com();
+    return [c[0] ?? NaN, c[1] ?? NaN, c[2] ?? NaN];
+  }
+
+  /** The current target point (a fresh array of 3). */
+  target(): Float32Array {
+    return this.#live.target();
+  }
+
+  steps(): number {
+    return this.#live.steps();
+  }
+
+  blewUp(): boolean {
+    return this.#live.blew_up();
+  }
+
+  /** The follow report so far (progress, mean_dmin, ...), as JSON. */
+  reportJson(): string {
+    return this.#live.report_json();
+  }
+
+  free(): void {
+    this.#raw?.free();
+    this.#raw = null;
+  }
+}
+
+/** Stage 2's genetic algorithm, ask/tell (sim-core). Owns wasm memory: call `free()`. */
+export class Training {
+  #raw: pkg.Training | null;
+
+  private constructor(raw: pkg.Training) {
+    this.#raw = raw;
+  }
+
+  /** A new run: settings JSON (missing fields take the paper's values), the creature and the path. Throws a one-line Error. */
+  static create(settingsJson: string, genome: string, path: string): Training {
+    return new Training(new pkg.Training(settingsJson, genome, path));
+  }
+
+  static restore(stateJson: string): Training {
+    return new Training(pkg.Training.from_state(stateJson));
+  }
+
+  get #live(): pkg.Training {
+    if (!this.#raw) throw new Error('Training used after free()');
+    return this.#raw;
+  }
+
+  /** The indices still to evaluate in this generation. */
+  ask(): number[] {
+    return JSON.parse(this.#live.ask_json()) as number[];
+  }
+
+  weights(index: number): Float32Array {
+    return this.#live.weights(index);
+  }
+
+  /** What a pool worker needs this generation (fetch again after every generation). */
+  contextJson(): string {
+    return this.#live.context_json();
+  }
+
+  /** `[{"index": i, "report": {...}}]`; true when a generation ended. */
+  tellJson(resultsJson: string): boolean {
+    return this.#live.tell_json(resultsJson);
+  }
+
+  generation(): number {
+    return this.#live.generation();
+  }
+
+  generations(): number {
+    return this.#live.generations();
+  }
+
+  isDone(): boolean {
+    return this.#live.is_done();
+  }
+
+  stateJson(): string {
+    return this.#live.state_json();
+  }
+
+  historyJson(): string {
+    return this.#live.history_json();
+  }
+
+  championGenomeJson(): string | null {
+    return this.#live.champion_genome_json() ?? null;
+  }
+
+  free(): void {
+    this.#raw?.free();
+    this.#raw = null;
+  }
+}

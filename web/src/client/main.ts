@@ -5,7 +5,10 @@
 import { assertNever, errorText, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
 import { FixedStepClock } from './clock';
 import { EvolvePanel, type EvolutionView } from './evolve';
+import { PathEditor } from './path-editor';
 import { SwimScene } from './scene';
+import { settingsFromQuery, workerCount } from './settings';
+import { TrainPanel, type TrainingView } from './train';
 
 /** Simulated seconds per step, as in the paper and the CLI's default. */
 const DT = 0.05;
@@ -13,6 +16,10 @@ const DT = 0.05;
 const MAX_STEPS_PER_FRAME = 10;
 const RANDOM_SEED = 1;
 const REFERENCE = 'creatures/reference.json';
+/** The trained follower that may ship (made by `evoswim train` on the s-curve); offered when present. */
+const SHIPPED_FOLLOWER = 'creatures/s-curve-follower.json';
+/** An edited path reloads the follower this long after the last change. */
+const PATH_RELOAD_MS = 300;
 
 declare global {
   interface Window {
@@ -25,6 +32,16 @@ declare global {
       genome(): string | null;
       /** Where stage-1 evolution stands. */
       evolution(): EvolutionView;
+      /** 'swim' (straight) or 'follow' (a path). */
+      mode(): 'swim' | 'follow';
+      /** The latest target point while following a path, else null. */
+      target(): number[] | null;
+      /** Centre-of-mass dots drawn so far. */
+      trail(): number;
+      /** The editor's points. */
+      path(): number[][];
+      /** Where stage-2 training stands. */
+      training(): TrainingView;
     };
   }
 }
@@ -48,6 +65,8 @@ const ui = {
   fitness: element('fitness'),
   bodyParts: element('body-parts'),
   workers: element('workers'),
+  followCreature: element<HTMLSelectElement>('follow-creature'),
+  followStart: element<HTMLButtonElement>('follow-start'),
 };
 
 /** A number for the HUD: never NaN or Infinity on screen. */
@@ -80,13 +99,25 @@ const state = {
   curr: new Float32Array(0) as Float32Array,
   com: [0, 0, 0] as Vec3,
   steps: 0,
+  mode: 'swim' as 'swim' | 'follow',
+  /** While following: the genome on the path (what a path edit reloads). */
+  followGenome: null as string | null,
+  followNote: '',
+  target: null as number[] | null,
+  /** The champion of the last training in this page. */
+  trained: null as string | null,
 };
 
 function send(msg: ToWorker): void {
   worker.postMessage(msg);
 }
 
-function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' }): void {
+function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' | 'follow' }): void {
+  state.mode = msg.type === 'follow' ? 'follow' : 'swim';
+  if (msg.type !== 'follow') state.followGenome = null;
+  state.target = null;
+  scene.setTarget(null);
+  scene.clearTrail();
   state.loading = true;
   state.inFlight = false;
   state.blewUp = false;
@@ -137,6 +168,8 @@ function onMessage(msg: FromWorker): void {
       state.curr = msg.poses;
       state.com = msg.com;
       scene.setCreature(msg.shapes, msg.centralBody, msg.poses, msg.com);
+      state.target = msg.target ? [...msg.target] : null;
+      scene.setTarget(msg.target);
       ui.bodyParts.textContent = String(msg.bodyParts);
       updateHud(0, 0, 0, 0);
       ui.pause.disabled = false;
@@ -149,7 +182,13 @@ function onMessage(msg: FromWorker): void {
       state.curr = msg.poses;
       state.com = msg.com;
       state.steps = msg.steps;
+      if (msg.target) {
+        state.target = [...msg.target];
+        scene.setTarget(msg.target);
+      }
+      if (msg.trail) scene.addTrail(msg.trail);
       updateHud(msg.time, msg.steps, msg.distance, msg.fitness);
+      if (msg.follow && !msg.blewUp) ui.status.textContent = `Following the path: ${fmt(100 * msg.follow.progress, 0)}% along, ${fmt(msg.follow.meanDmin, 2)} m from it on average.`;
       if (msg.blewUp && !state.blewUp) {
         state.blewUp = true;
         state.prev = state.curr;
@@ -189,8 +228,99 @@ ui.pause.addEventListener('click', () => setRunning(!state.running));
 ui.restart.addEventListener('click', () => {
   if (state.genome === null) return;
   showError('');
-  beginLoad({ type: 'load', genome: state.genome, dt: DT });
+  if (state.mode === 'follow' && state.followGenome !== null) followPath(state.followGenome, state.followNote);
+  else beginLoad({ type: 'load', genome: state.genome, dt: DT });
 });
+
+/** Sets `genome` on the editor's path in the scene; false (with the reason shown) when the path cannot be followed. */
+function followPath(genome: string, note: string): boolean {
+  const path = editor.pathJson();
+  if (path === null) {
+    showError(editor.model.problem() ?? 'The path cannot be followed');
+    return false;
+  }
+  state.showingChampion = true; // the reference, fetched late, does not replace it
+  state.loadingReference = false;
+  ui.note.textContent = note;
+  beginLoad({ type: 'follow', genome, path });
+  state.followGenome = genome;
+  state.followNote = note;
+  return true;
+}
+
+function assetUrl(path: string): URL {
+  return new URL(path, new URL(import.meta.env.BASE_URL, document.baseURI));
+}
+
+/** A shipped file's text; throws one line (a missing file is served as the page by some servers). */
+async function fetchText(path: string): Promise<string> {
+  const res = await fetch(assetUrl(path));
+  if (!res.ok) throw new Error(`${path}: HTTP ${res.status}`);
+  if ((res.headers.get('content-type') ?? '').includes('text/html')) throw new Error(`${path}: not found`);
+  return res.text();
+}
+
+/** The creature chosen for following and training, as genome JSON and a name. */
+async function chosenCreature(): Promise<{ genome: string; name: string }> {
+  const v = ui.followCreature.value;
+  const label = ui.followCreature.selectedOptions[0]?.textContent ?? v;
+  if (v === 'shown') {
+    if (state.genome === null) throw new Error('no creature is shown yet');
+    return { genome: state.genome, name: 'the creature shown' };
+  }
+  if (v === 'trained') {
+    if (state.trained === null) throw new Error('nothing has been trained in this page yet');
+    return { genome: state.trained, name: 'the creature trained here' };
+  }
+  try {
+    return { genome: await fetchText(v), name: label };
+  } catch (e) {
+    // Offered before it ships: say so rather than fail obscurely.
+    if (v === SHIPPED_FOLLOWER) throw new Error(`${SHIPPED_FOLLOWER} is not shipped with this build yet; train one here instead`);
+    throw e;
+  }
+}
+
+async function followChosen(): Promise<void> {
+  try {
+    const { genome, name } = await chosenCreature();
+    showError('');
+    followPath(genome, `${name} following the path.`);
+  } catch (e) {
+    showError(`Follow: ${errorText(e)}`);
+  }
+}
+
+let pathTimer: ReturnType<typeof setTimeout> | null = null;
+const editor = new PathEditor(scene, {
+  showError,
+  changed: (final) => {
+    if (!final || state.mode !== 'follow' || state.followGenome === null) return;
+    if (pathTimer !== null) clearTimeout(pathTimer);
+    pathTimer = setTimeout(() => {
+      pathTimer = null;
+      if (state.mode === 'follow' && state.followGenome !== null && editor.model.problem() === null) followPath(state.followGenome, state.followNote);
+    }, PATH_RELOAD_MS);
+  },
+});
+
+ui.followStart.addEventListener('click', () => void followChosen());
+ui.followCreature.addEventListener('change', () => {
+  if (state.mode === 'follow') void followChosen();
+});
+
+function offerTrained(genome: string): void {
+  state.trained = genome;
+  let option = ui.followCreature.querySelector<HTMLOptionElement>('option[value="trained"]');
+  if (!option) {
+    option = document.createElement('option');
+    option.value = 'trained';
+    option.textContent = 'trained here (best brain)';
+    ui.followCreature.insertBefore(option, ui.followCreature.firstChild);
+  }
+  ui.followCreature.value = 'trained';
+  if (state.mode === 'follow') state.followGenome = genome;
+}
 
 let last = performance.now();
 function animate(now: number): void {
@@ -213,18 +343,39 @@ function animate(now: number): void {
 }
 requestAnimationFrame(animate);
 
+const setWorkers = (n: number) => {
+  ui.workers.textContent = String(n);
+};
+
 const panel = new EvolvePanel({
   showError,
   showChampion: (genome, note) => {
+    if (state.mode === 'follow' && training.view().phase === 'running') return; // training owns the scene
     state.showingChampion = true;
     state.loadingReference = false;
     ui.note.textContent = note;
     beginLoad({ type: 'load', genome, dt: DT });
   },
-  setWorkers: (n) => {
-    ui.workers.textContent = String(n);
-  },
+  setWorkers,
 });
+
+const training = new TrainPanel(
+  {
+    showError,
+    subject: async () => {
+      const path = editor.pathJson();
+      if (path === null) throw new Error(editor.model.problem() ?? 'the path cannot be followed');
+      const { genome, name } = await chosenCreature();
+      return { genome, path, name };
+    },
+    follow: (genome, note) => {
+      followPath(genome, note);
+    },
+    trained: offerTrained,
+    setWorkers,
+  },
+  workerCount(settingsFromQuery(location.search).workers, navigator.hardwareConcurrency),
+);
 
 window.__evoswim = {
   steps: () => state.steps,
@@ -232,7 +383,14 @@ window.__evoswim = {
   running: () => state.running,
   genome: () => state.genome,
   evolution: () => panel.view(),
+  mode: () => state.mode,
+  target: () => (state.target ? [...state.target] : null),
+  trail: () => scene.trailDots,
+  path: () => editor.model.points,
+  training: () => training.view(),
 };
+
+void editor.loadPreset('s-curve');
 
 void loadReference();
 void panel.init();

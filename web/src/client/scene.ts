@@ -14,6 +14,13 @@ const BODY = 0xd9773f;
 /** The central body is drawn brighter, as in the paper's Figure 10. */
 const CENTRAL = 0xffd34d;
 const GRID_CELL = 2;
+const PATH_COLOUR = 0xfff2a8;
+const HANDLE = 0x7cc8e4;
+const HANDLE_SELECTED = 0xff5fa2;
+const TARGET = 0xff3d7f;
+const TRAIL = 0xffffff;
+/** At most this many centre-of-mass dots; the oldest go first. */
+const MAX_TRAIL = 4000;
 const GRID_SIZE = 120;
 
 export class SwimScene {
@@ -32,6 +39,14 @@ export class SwimScene {
   readonly #qb = new THREE.Quaternion();
   readonly #target = new THREE.Vector3();
   readonly #move = new THREE.Vector3();
+  readonly #path = new THREE.Group();
+  #pathLine: THREE.Line | null = null;
+  #handles: THREE.Mesh[] = [];
+  readonly #handleGeometry = new THREE.SphereGeometry(0.18, 16, 10);
+  readonly #targetMarker: THREE.Mesh;
+  readonly #trail: THREE.Points;
+  #trailCount = 0;
+  readonly #raycaster = new THREE.Raycaster();
 
   constructor(canvas: HTMLCanvasElement) {
     this.#canvas = canvas;
@@ -64,6 +79,129 @@ export class SwimScene {
     this.#snow = marineSnow();
     scene.add(this.#snow);
     scene.add(this.#creature);
+    scene.add(this.#path);
+
+    this.#targetMarker = new THREE.Mesh(
+      new THREE.OctahedronGeometry(0.22),
+      new THREE.MeshBasicMaterial({ color: TARGET, wireframe: true, fog: false }),
+    );
+    this.#targetMarker.name = 'target';
+    this.#targetMarker.visible = false;
+    scene.add(this.#targetMarker);
+
+    const trail = new THREE.BufferGeometry();
+    trail.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * MAX_TRAIL), 3));
+    trail.setDrawRange(0, 0);
+    this.#trail = new THREE.Points(trail, new THREE.PointsMaterial({ color: TRAIL, size: 0.09, transparent: true, opacity: 0.9, depthWrite: false }));
+    this.#trail.frustumCulled = false;
+    scene.add(this.#trail);
+  }
+
+  /** Draws the path as a line with a handle (sphere) per point; `selected` is highlighted. */
+  setPath(points: readonly Vec3[], selected: number): void {
+    if (this.#pathLine) {
+      this.#pathLine.geometry.dispose();
+      (this.#pathLine.material as THREE.Material).dispose();
+      this.#path.remove(this.#pathLine);
+      this.#pathLine = null;
+    }
+    for (const h of this.#handles) {
+      (h.material as THREE.Material).dispose();
+      this.#path.remove(h);
+    }
+    this.#handles = [];
+    if (points.length >= 2) {
+      const geometry = new THREE.BufferGeometry().setFromPoints(points.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
+      this.#pathLine = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: PATH_COLOUR, fog: false }));
+      this.#pathLine.name = 'path';
+      this.#path.add(this.#pathLine);
+    }
+    points.forEach((p, i) => {
+      const material = new THREE.MeshBasicMaterial({ color: i === selected ? HANDLE_SELECTED : HANDLE, transparent: true, opacity: 0.85, fog: false });
+      const h = new THREE.Mesh(this.#handleGeometry, material);
+      h.position.set(p[0], p[1], p[2]);
+      h.scale.setScalar(i === selected ? 1.35 : 1);
+      h.userData['index'] = i;
+      this.#handles.push(h);
+      this.#path.add(h);
+    });
+  }
+
+  /** Shows the path's handles (while editing) or hides them (the line stays). */
+  showHandles(show: boolean): void {
+    for (const h of this.#handles) h.visible = show;
+  }
+
+  /** The handle under a point of the canvas (client coordinates), or -1. */
+  pickHandle(clientX: number, clientY: number): number {
+    if (!this.#ray(clientX, clientY)) return -1;
+    const hit = this.#raycaster.intersectObjects(this.#handles.filter((h) => h.visible), false)[0];
+    const index = hit?.object.userData['index'];
+    return typeof index === 'number' ? index : -1;
+  }
+
+  /**
+   * Where a point of the canvas meets the dragging plane through `through`:
+   * horizontal (y = const), or, `vertical`, upright and facing the camera. Null when it misses.
+   */
+  planePoint(clientX: number, clientY: number, through: Vec3, vertical: boolean): Vec3 | null {
+    if (!this.#ray(clientX, clientY)) return null;
+    const origin = new THREE.Vector3(through[0], through[1], through[2]);
+    const normal = new THREE.Vector3(0, 1, 0);
+    if (vertical) {
+      this.camera.getWorldDirection(normal);
+      normal.y = 0;
+      if (normal.lengthSq() < 1e-9) return null;
+      normal.normalize();
+    }
+    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, origin);
+    const out = new THREE.Vector3();
+    if (!this.#raycaster.ray.intersectPlane(plane, out)) return null;
+    if (out.distanceTo(origin) > 200) return null;
+    return [out.x, out.y, out.z];
+  }
+
+  /** The target point while following a path (null hides the marker). */
+  setTarget(target: ArrayLike<number> | null): void {
+    const ok = target !== null && target.length === 3 && Number.isFinite(target[0]) && Number.isFinite(target[1]) && Number.isFinite(target[2]);
+    this.#targetMarker.visible = ok;
+    if (ok) this.#targetMarker.position.set(target[0] ?? 0, target[1] ?? 0, target[2] ?? 0);
+  }
+
+  /** Adds centre-of-mass dots (3 floats each); beyond MAX_TRAIL the oldest are dropped. */
+  addTrail(dots: Float32Array): void {
+    const position = this.#trail.geometry.getAttribute('position') as THREE.BufferAttribute;
+    const buf = position.array as Float32Array;
+    const n = Math.floor(dots.length / 3);
+    if (n === 0) return;
+    let count = this.#trailCount;
+    if (count + n > MAX_TRAIL) {
+      const keep = Math.max(0, MAX_TRAIL - n);
+      buf.copyWithin(0, 3 * (count - keep), 3 * count);
+      count = keep;
+    }
+    buf.set(dots.subarray(3 * Math.max(0, n - MAX_TRAIL)), 3 * count);
+    this.#trailCount = Math.min(MAX_TRAIL, count + n);
+    this.#trail.geometry.setDrawRange(0, this.#trailCount);
+    position.needsUpdate = true;
+  }
+
+  clearTrail(): void {
+    this.#trailCount = 0;
+    this.#trail.geometry.setDrawRange(0, 0);
+  }
+
+  get trailDots(): number {
+    return this.#trailCount;
+  }
+
+  #ray(clientX: number, clientY: number): boolean {
+    const rect = this.#canvas.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0) return false;
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    this.camera.updateMatrixWorld();
+    this.#raycaster.setFromCamera(ndc, this.camera);
+    return true;
   }
 
   /** Replaces the creature: `shapes` is `[radius, length]` per part, `poses` 7 floats per part. */

@@ -1,9 +1,11 @@
 // Every message between the threads of the page, in one discriminated union on
 // `type`:
-//   page <-> simulation worker (sim.worker.ts): `load`, `load-random`, `frame` /
-//     `loaded`, `poses`, `error`;
+//   page <-> simulation worker (sim.worker.ts): `load`, `load-random`, `follow`,
+//     `frame` / `loaded`, `poses`, `error`;
 //   page <-> evolution coordinator (evolve.worker.ts): `evolve-*`;
-//   coordinator <-> evaluation pool (eval.worker.ts): `eval-*`.
+//   page <-> training coordinator (train.worker.ts): `train-*`;
+//   either coordinator <-> evaluation pool (eval.worker.ts): `eval-*` (stage 2's
+//     batches are `eval-brains`).
 // Each side handles its half with a switch whose default calls `assertNever`, so
 // a new message kind that one side forgets fails to compile.
 
@@ -24,6 +26,16 @@ export interface LoadRandomMessage {
   dt: number;
 }
 
+/**
+ * Page → worker: set this genome (with its brain, if it has one) on this path
+ * (path JSON) and follow it (wasm `Follower`, the core's own dt).
+ */
+export interface FollowMessage {
+  type: 'follow';
+  genome: string;
+  path: string;
+}
+
 /** Page → worker: advance `steps` fixed steps, then reply with `poses`. */
 export interface FrameMessage {
   type: 'frame';
@@ -39,6 +51,8 @@ export interface LoadedMessage {
   bodyParts: number;
   poses: Float32Array;
   com: Vec3;
+  /** Following a path: the current target point `[x, y, z]` (transferred); null when swimming straight. */
+  target: Float32Array | null;
 }
 
 /**
@@ -55,6 +69,15 @@ export interface PosesMessage {
   fitness: number;
   distance: number;
   blewUp: boolean;
+  /** Following a path: the current target point (Figure 7), transferred; null when swimming straight. */
+  target: Float32Array | null;
+  /**
+   * Following a path: the centre of mass at every step that is a multiple of
+   * 10 passed in this frame, 3 floats each (Figure 13's dots), transferred.
+   */
+  trail: Float32Array | null;
+  /** Following a path: how far along it (0 to 1) and the mean distance to it (m). */
+  follow: { progress: number; meanDmin: number } | null;
 }
 
 /** Worker → page: a load (or the wasm module) failed; `message` is one line. */
@@ -203,9 +226,88 @@ export interface EvalErrorMessage {
   message: string;
 }
 
+// ---------------------------------------------------------------------------
+// Stage 2 training: page <-> training coordinator <-> evaluation pool.
+
+/** What the page lets a person choose for a stage-2 run (sim-core `TrainSettings` field names). */
+export interface TrainSettings {
+  seed: number;
+  population: number;
+  generations: number;
+  steps: number;
+}
+
+/** Page → training coordinator: train `genome`'s brain on `path` (both JSON) with a pool of `workers`. */
+export interface TrainStartMessage {
+  type: 'train-start';
+  settings: TrainSettings;
+  genome: string;
+  path: string;
+  workers: number;
+}
+
+/** Page → training coordinator: end the run (the pool's results in flight are dropped). */
+export interface TrainStopMessage {
+  type: 'train-stop';
+}
+
+/** Where a training run stands. */
+export type TrainPhase = 'running' | 'stopped' | 'done';
+
+/**
+ * Training coordinator → page: sent when a run starts, after every generation
+ * and at the end. `history` is `Training.history_json()`; `champion` the genome
+ * with the best brain so far.
+ */
+export interface TrainSnapshotMessage {
+  type: 'train-snapshot';
+  run: number;
+  phase: TrainPhase;
+  generation: number;
+  generations: number;
+  evaluated: number;
+  toEvaluate: number;
+  workers: number;
+  history: string;
+  champion: string | null;
+}
+
+/** Training coordinator → page: evaluations came back. */
+export interface TrainProgressMessage {
+  type: 'train-progress';
+  run: number;
+  generation: number;
+  evaluated: number;
+  toEvaluate: number;
+  workers: number;
+}
+
+/** Training coordinator → page: something failed (one line); the run is stopped. */
+export interface TrainErrorMessage {
+  type: 'train-error';
+  message: string;
+  workers: number;
+}
+
+/** One brain to evaluate: its index in the population and its weights. */
+export interface BrainItem {
+  index: number;
+  weights: Float32Array;
+}
+
+/** Training coordinator → pool worker: `evaluate_brain(context, weights)` for each item; answered by `eval-results`. */
+export interface EvalBrainsMessage {
+  type: 'eval-brains';
+  batch: number;
+  /** `Training.context_json()` of the generation. */
+  context: string;
+  items: BrainItem[];
+}
+
 export type Message =
   | LoadMessage
   | LoadRandomMessage
+  | FollowMessage
   | FrameMessage
   | LoadedMessage
   | PosesMessage
@@ -217,21 +319,31 @@ export type Message =
   | EvolveSnapshotMessage
   | EvolveProgressMessage
   | EvolveErrorMessage
+  | TrainStartMessage
+  | TrainStopMessage
+  | TrainSnapshotMessage
+  | TrainProgressMessage
+  | TrainErrorMessage
   | EvalBatchMessage
+  | EvalBrainsMessage
   | EvalReadyMessage
   | EvalResultsMessage
   | EvalErrorMessage;
 
 /** What the page sends the simulation worker. */
-export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'frame' }>;
+export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'follow' | 'frame' }>;
 /** What the simulation worker sends. */
 export type FromWorker = Extract<Message, { type: 'loaded' | 'poses' | 'error' }>;
 /** What the page sends the coordinator. */
 export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' }>;
 /** What the coordinator sends the page. */
 export type FromCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
-/** What the coordinator sends a pool worker. */
-export type ToEvaluator = Extract<Message, { type: 'eval-batch' }>;
+/** What the page sends the training coordinator. */
+export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' }>;
+/** What the training coordinator sends the page. */
+export type FromTrainer = Extract<Message, { type: 'train-snapshot' | 'train-progress' | 'train-error' }>;
+/** What a coordinator sends a pool worker. */
+export type ToEvaluator = Extract<Message, { type: 'eval-batch' | 'eval-brains' }>;
 /** What a pool worker sends the coordinator. */
 export type FromEvaluator = Extract<Message, { type: 'eval-ready' | 'eval-results' | 'eval-error' }>;
 
@@ -245,11 +357,18 @@ export function assertNever(value: never): never {
 export function transferables(msg: Message): ArrayBuffer[] {
   switch (msg.type) {
     case 'loaded':
-      return distinct([msg.shapes.buffer, msg.poses.buffer]);
+      return distinct([msg.shapes.buffer, msg.poses.buffer, ...(msg.target ? [msg.target.buffer] : [])]);
     case 'poses':
-      return [msg.poses.buffer as ArrayBuffer];
+      return distinct([msg.poses.buffer, ...(msg.target ? [msg.target.buffer] : []), ...(msg.trail ? [msg.trail.buffer] : [])]);
     case 'load':
     case 'load-random':
+    case 'follow':
+    case 'train-start':
+    case 'train-stop':
+    case 'train-snapshot':
+    case 'train-progress':
+    case 'train-error':
+    case 'eval-brains':
     case 'frame':
     case 'error':
     case 'evolve-start':

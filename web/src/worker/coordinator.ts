@@ -11,6 +11,7 @@
 import {
   assertNever,
   errorText,
+  type EvalBatchMessage,
   type EvalItem,
   type EvalResult,
   type EvolveErrorSource,
@@ -19,7 +20,6 @@ import {
   type FromCoordinator,
   type FromEvaluator,
   type ToCoordinator,
-  type ToEvaluator,
 } from '../shared/protocol';
 import { DEPTH, GenerationSchedule, batchSize } from './schedule';
 
@@ -53,7 +53,7 @@ export interface CoordinatorDeps {
    */
   spawn(count: number): void;
   /** To pool worker `worker`. */
-  send(worker: number, msg: ToEvaluator): void;
+  send(worker: number, msg: EvalBatchMessage): void;
 }
 
 /** Pool sizes the coordinator accepts. */

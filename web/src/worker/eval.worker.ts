@@ -1,8 +1,9 @@
-// An evaluation worker of the pool: its own wasm instance, one stage-1
-// evaluation after another, for the coordinator (evolve.worker.ts) that made it.
-import { errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
-import { evaluateJson, initWeb } from '../wasm';
-import { evaluateBatch } from './evaluator';
+// An evaluation worker of the pool: its own wasm instance, one evaluation after
+// another (stage 1's genomes or stage 2's brains), for the coordinator
+// (evolve.worker.ts or train.worker.ts) that made it.
+import { assertNever, errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
+import { evaluateBrain, evaluateJson, initWeb } from '../wasm';
+import { evaluateBatch, evaluateBrains } from './evaluator';
 
 /** The part of the dedicated worker scope this file uses (checked under the DOM lib). */
 interface WorkerScope {
@@ -34,11 +35,11 @@ scope.onmessage = (event) => {
       case 'eval-batch':
         send(evaluateBatch(evaluateJson, msg));
         return;
-      default: {
-        // One kind today: the check is on the literal, so a second kind must be handled here.
-        const unknown: never = msg.type;
-        throw new Error(`unknown message type ${JSON.stringify(unknown)}`);
-      }
+      case 'eval-brains':
+        send(evaluateBrains(evaluateBrain, msg));
+        return;
+      default:
+        assertNever(msg);
     }
   });
 };

@@ -1,14 +1,27 @@
 // A pool worker's answer to one batch, apart from the worker scope so that tests
-// (and the fake pools of the coordinator's tests) use exactly what the page runs.
-import { errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
+// (and the fake pools of the coordinators' tests) use exactly what the page runs.
+import { errorText, type EvalBatchMessage, type EvalBrainsMessage, type FromEvaluator } from '../shared/protocol';
 
 /** `evaluate_json(genome, steps, dt, cull)`: the evaluation's JSON text. */
 export type EvaluateFn = (genome: string, steps: number, dt: number, cull: number | null) => string;
 
+/** `evaluate_brain(context, weights)`: stage 2's report JSON text. */
+export type EvaluateBrainFn = (context: string, weights: Float32Array) => string;
+
 /** Evaluates a batch in the order given; any failure fails the batch, in one line. */
-export function evaluateBatch(evaluate: EvaluateFn, msg: ToEvaluator): FromEvaluator {
+export function evaluateBatch(evaluate: EvaluateFn, msg: EvalBatchMessage): FromEvaluator {
   try {
     const results = msg.items.map((item) => ({ index: item.index, evaluation: evaluate(item.genome, msg.steps, msg.dt, msg.cull) }));
+    return { type: 'eval-results', batch: msg.batch, results };
+  } catch (e) {
+    return { type: 'eval-error', batch: msg.batch, message: errorText(e) };
+  }
+}
+
+/** Evaluates a batch of brains (stage 2) in the order given; the report text goes in `evaluation`. */
+export function evaluateBrains(evaluate: EvaluateBrainFn, msg: EvalBrainsMessage): FromEvaluator {
+  try {
+    const results = msg.items.map((item) => ({ index: item.index, evaluation: evaluate(msg.context, item.weights) }));
     return { type: 'eval-results', batch: msg.batch, results };
   } catch (e) {
     return { type: 'eval-error', batch: msg.batch, message: errorText(e) };

@@ -19,14 +19,15 @@ export function batchSize(waiting: number, workers: number): number {
   return Math.max(1, Math.min(MAX_BATCH, share));
 }
 
-export class GenerationSchedule {
+/** Works for any item with an index: stage 1's genomes, stage 2's brains (`{index}` only). */
+export class GenerationSchedule<T extends { index: number } = EvalItem> {
   readonly total: number;
   /** Waiting, in the order they are handed out (lowest index first; given-back ones first). */
-  #waiting: EvalItem[];
-  readonly #out = new Map<number, EvalItem>();
+  #waiting: T[];
+  readonly #out = new Map<number, T>();
   readonly #done = new Set<number>();
 
-  constructor(items: readonly EvalItem[]) {
+  constructor(items: readonly T[]) {
     const seen = new Set<number>();
     for (const item of items) {
       if (!Number.isInteger(item.index) || item.index < 0) throw new Error(`schedule: index ${item.index} is not a whole number >= 0`);
@@ -58,7 +59,7 @@ export class GenerationSchedule {
   }
 
   /** Hands out up to `n` waiting individuals (fewer when fewer wait; none for n <= 0). */
-  take(n: number): EvalItem[] {
+  take(n: number): T[] {
     const count = Math.max(0, Math.min(Math.floor(n), this.#waiting.length));
     const taken = this.#waiting.slice(0, count);
     this.#waiting = this.#waiting.slice(count);
@@ -84,7 +85,7 @@ export class GenerationSchedule {
 
   /** Puts individuals that are out back at the front of the queue (a worker failed). */
   giveBack(indices: readonly number[]): void {
-    const back: EvalItem[] = [];
+    const back: T[] = [];
     for (const i of indices) {
       const item = this.#out.get(i);
       if (!item) continue;

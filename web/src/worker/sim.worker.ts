@@ -1,8 +1,8 @@
-// The simulation worker: owns one wasm Swimmer (through a Session) and steps it
+// The simulation worker: owns one wasm Swimmer or Follower (through a Session) and steps it
 // when the page asks. The page drives the clock (one `frame` request in flight at
 // a time), so this worker never runs ahead of what is drawn.
 import { errorText, transferables, type FromWorker, type ToWorker } from '../shared/protocol';
-import { Swimmer, initWeb, randomGenome } from '../wasm';
+import { Follower, Swimmer, initWeb, randomGenome } from '../wasm';
 import { Session } from './session';
 
 /** The part of the dedicated worker scope this file uses (checked under the DOM lib). */
@@ -18,6 +18,7 @@ function send(msg: FromWorker): void {
 
 const session = new Session({
   makeSwimmer: (genome, dt) => new Swimmer(genome, dt),
+  makeFollower: (genome, path) => new Follower(genome, path),
   randomGenome: (seed) => randomGenome(seed),
 });
 

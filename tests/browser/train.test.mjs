@@ -1,0 +1,126 @@
+// Stage 2 in the built page (dist/), in headless Chromium: a preset path chosen
+// in the editor (drawn, listed), a point added and deleted, a path too short to
+// train explained in `error`, then training with small settings: `generation`
+// advances, the chart fills, and the creature swims the path with the target
+// marker moving and centre-of-mass dots left behind.
+// Run after `vite build`: node --test tests/browser/
+import assert from 'node:assert/strict';
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { after, before, describe, it } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { launch } from './chromium.mjs';
+import { serve } from './server.mjs';
+
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
+const DIST = join(ROOT, 'dist');
+const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
+
+describe('stage 2: the path editor and training in Chromium', () => {
+  let server;
+  let browser;
+  let page;
+  const problems = [];
+
+  before(async () => {
+    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
+    server = await serve(DIST);
+    browser = await launch();
+    page = browser.page;
+    page.on('console', (msg) => {
+      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
+    });
+    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
+    await page.goto(server.url, { waitUntil: 'load' });
+  });
+
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+  });
+
+  const hook = (name) => page.evaluate((n) => window.__evoswim[n](), name);
+
+  async function waitFor(what, fn, arg, timeout = 45_000) {
+    try {
+      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
+    } catch (e) {
+      const training = await hook('training').catch(() => '?');
+      const error = await page.getByTestId('error').textContent().catch(() => '?');
+      throw new Error(`${what}: ${e.message}\ntraining: ${JSON.stringify(training)}\nerror element: ${JSON.stringify(error)}\npage problems:\n  ${problems.join('\n  ')}`);
+    }
+  }
+
+  it('loads a preset path into the editor and draws it', async () => {
+    await waitFor('the s-curve loads at start', () => window.__evoswim?.path().length === 41);
+    assert.equal(await page.getByTestId('path-points').locator('li').count(), 41);
+    await page.getByTestId('path-preset').selectOption('spiral');
+    await waitFor('the spiral replaces it', () => window.__evoswim.path().length === 49);
+    assert.equal(await page.getByTestId('path-points').locator('li').count(), 49);
+    const first = await page.getByLabel('point 2 x (m)').inputValue();
+    assert.match(first, /^-?\d/);
+  });
+
+  it('adds, moves and deletes points, keyboard included', async () => {
+    await page.getByTestId('path-add').click();
+    await waitFor('a point is added', () => window.__evoswim.path().length === 50);
+    await page.getByLabel('point 2 y (m)').fill('1.25');
+    await page.getByLabel('point 2 y (m)').press('Enter');
+    await page.getByLabel('point 2 y (m)').blur();
+    await waitFor('point 2 moves', () => window.__evoswim.path()[1][1] === 1.25);
+    // Select point 50 and delete it with the Delete key.
+    await page.getByRole('button', { name: 'select point 50' }).click();
+    await page.getByRole('button', { name: 'select point 50' }).press('Delete');
+    await waitFor('a point is deleted', () => window.__evoswim.path().length === 49);
+    // The edited path shows as edited in the preset select.
+    assert.equal(await page.getByTestId('path-preset').inputValue(), '');
+  });
+
+  it('says why a path of fewer than 2 points cannot be trained, and keeps working', async () => {
+    // Load the spiral again, then cut a copy down to one point.
+    await page.getByTestId('path-preset').selectOption('heart');
+    await waitFor('the heart loads', () => window.__evoswim.path().length === 61);
+    await page.evaluate(() => {
+      for (let i = 0; i < 60; i++) document.querySelector('[data-testid="path-delete"]').click();
+    });
+    await waitFor('one point left', () => window.__evoswim.path().length === 1);
+    await page.getByTestId('train-start').click();
+    await waitFor('the error explains', () => /at least 2/.test(document.querySelector('[data-testid="error"]').textContent));
+    assert.equal((await hook('training')).phase, 'idle');
+  });
+
+  it('trains on the spiral: generation advances and the target moves', async () => {
+    await page.getByTestId('path-preset').selectOption('spiral');
+    await waitFor('the spiral loads', () => window.__evoswim.path().length === 49);
+    for (const [name, value] of Object.entries(SETTINGS)) await page.getByTestId(`train-${name}`).fill(String(value));
+    await page.getByTestId('train-start').click();
+    await waitFor('the creature is set on the path', () => window.__evoswim.mode() === 'follow' && window.__evoswim.target() !== null);
+    await waitFor('generation 1', () => Number(document.querySelector('[data-testid="generation"]').textContent) >= 1);
+    await waitFor('generation 2', () => Number(document.querySelector('[data-testid="generation"]').textContent) >= 2);
+    const best = (await page.getByTestId('best-fitness').textContent()).trim();
+    assert.match(best, /^-?\d+\.\d+$/, `best-fitness shows ${JSON.stringify(best)}`);
+    await waitFor('training ends', () => window.__evoswim.training().phase === 'done');
+    assert.equal((await hook('training')).chartPoints, SETTINGS.generations);
+    assert.equal((await page.getByTestId('generation').textContent()).trim(), String(SETTINGS.generations));
+    // The creature swims the path: the target moves, dots are left every 10 steps.
+    const a = await hook('target');
+    await waitFor('the target moves', (t0) => {
+      const t = window.__evoswim.target();
+      return t !== null && t.some((x, k) => Math.abs(x - t0[k]) > 1e-4);
+    }, a);
+    await waitFor('centre-of-mass dots', () => window.__evoswim.trail() >= 3);
+    const steps = await hook('steps');
+    assert.ok((await hook('trail')) <= Math.floor(steps / 10) + 1, 'about one dot every 10 steps');
+    assert.equal((await page.getByTestId('error').textContent()).trim(), '');
+    assert.deepEqual(problems, []);
+  });
+
+  it('sets the trained creature on another path', async () => {
+    assert.equal(await page.getByTestId('follow-creature').inputValue(), 'trained');
+    await page.getByTestId('path-preset').selectOption('heart');
+    await waitFor('the heart loads', () => window.__evoswim.path().length === 61);
+    // The follower reloads on the heart: its first target lies on the heart's first segment.
+    await waitFor('the follower restarts on the new path', () => window.__evoswim.mode() === 'follow' && window.__evoswim.steps() < 200 && window.__evoswim.target() !== null, undefined, 15_000);
+    assert.deepEqual(problems, []);
+  });
+});

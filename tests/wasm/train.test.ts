@@ -1,0 +1,126 @@
+// Stage 2 through the page's training coordinator (web/src/worker/trainer.ts)
+// over the real wasm package and fake pools that call `evaluate_brain` directly:
+// the history and champion are the same with 1 or 3 workers, whatever order
+// the reports come back in, and equal the native CLI's (`evoswim train`).
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { EvalBrainsMessage, FromTrainer, TrainSettings, TrainSnapshotMessage } from '../../web/src/shared/protocol';
+import { evaluateBrains, type EvaluateBrainFn } from '../../web/src/worker/evaluator';
+import { Trainer } from '../../web/src/worker/trainer';
+import { Training, evaluateBrain, type TrainStats } from '../../web/src/wasm';
+import { rng } from '../web/fake-pool';
+import { NATIVE, ROOT, initWasm } from './helpers';
+
+const CREATURE = join(ROOT, 'public/creatures/swimmer-seed2.json');
+const PATH = join(ROOT, 'public/paths/s-curve.json');
+// Seed 2: the champion comes from the last generation, not the all-zero brain of generation 0.
+const SMALL: TrainSettings = { seed: 2, population: 6, generations: 3, steps: 100 };
+
+let dir: string;
+const trainers: Trainer[] = [];
+
+beforeAll(() => {
+  initWasm();
+  dir = mkdtempSync(join(tmpdir(), 'evoswim-train-'));
+});
+
+afterAll(() => {
+  for (const t of trainers) t.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+interface Outcome {
+  history: TrainStats[];
+  champion: string | null;
+  snapshots: TrainSnapshotMessage[];
+  batches: number[];
+}
+
+/** A whole run with `workers` fake workers, answering batches in an order drawn from `order`. */
+function train(settings: TrainSettings, workers: number, order: number, evaluate: EvaluateBrainFn = evaluateBrain): Outcome {
+  const posts: FromTrainer[] = [];
+  const inFlight: { worker: number; msg: EvalBrainsMessage }[] = [];
+  let size = 0;
+  const trainer = new Trainer({
+    create: (s, g, p) => Training.create(s, g, p),
+    post: (m) => posts.push(m),
+    spawn: (n) => {
+      size = n;
+    },
+    send: (worker, msg) => {
+      if (worker < 0 || worker >= size) throw new Error(`sent to worker ${worker} of ${size}`);
+      inFlight.push({ worker, msg });
+    },
+  });
+  trainers.push(trainer);
+  trainer.fromPage({ type: 'train-start', settings, genome: readFileSync(CREATURE, 'utf8'), path: readFileSync(PATH, 'utf8'), workers });
+  for (let i = 0; i < size; i++) trainer.fromEvaluator(i, { type: 'eval-ready' });
+  const random = rng(order);
+  const batches = new Array<number>(size).fill(0);
+  while (inFlight.length > 0) {
+    const [f] = inFlight.splice(Math.floor(random() * inFlight.length), 1);
+    if (!f) break;
+    batches[f.worker] = (batches[f.worker] ?? 0) + 1;
+    const reply = evaluateBrains(evaluate, f.msg);
+    if (reply.type === 'eval-results' && random() < 0.5) reply.results.reverse();
+    trainer.fromEvaluator(f.worker, reply);
+  }
+  const errors = posts.filter((m) => m.type === 'train-error').map((m) => m.message);
+  const snapshots = posts.filter((m): m is TrainSnapshotMessage => m.type === 'train-snapshot');
+  const last = snapshots.at(-1);
+  if (errors.length || last?.phase !== 'done') throw new Error(`the run did not finish (${last?.phase}): ${errors.join('; ')}`);
+  return { history: JSON.parse(last.history) as TrainStats[], champion: last.champion, snapshots, batches };
+}
+
+function brainWeights(genome: string | null): number[] {
+  if (genome === null) throw new Error('no champion');
+  const g = JSON.parse(genome) as { brain?: { weights?: number[] } };
+  if (!g.brain?.weights) throw new Error('the champion has no brain');
+  return g.brain.weights;
+}
+
+describe('stage 2 training through the coordinator', () => {
+  it('gives the same history and champion with 1 and 3 workers, in any order', () => {
+    const one = train(SMALL, 1, 1);
+    const three = train(SMALL, 3, 2);
+    expect(one.history).toHaveLength(SMALL.generations);
+    expect(one.history.map((h) => h.generation)).toEqual([0, 1, 2]);
+    for (const h of one.history) expect(h.survivors + h.heading_failures + h.blew_up).toBeLessThanOrEqual(SMALL.population);
+    expect(three.history).toEqual(one.history);
+    expect(three.champion).toBe(one.champion);
+    // Three workers did share the work.
+    expect(three.batches.filter((n) => n > 0).length).toBeGreaterThan(1);
+    // A snapshot at the start and after every generation.
+    expect(one.snapshots.map((s) => s.generation)).toEqual([0, 1, 2, 3]);
+    expect(brainWeights(one.champion).some((w) => w !== 0)).toBe(true);
+  });
+
+  it('a different seed gives a different run (the test can fail)', () => {
+    const a = train(SMALL, 2, 3);
+    const b = train({ ...SMALL, seed: SMALL.seed + 1 }, 2, 3);
+    expect(b.history.map((h) => h.mean)).not.toEqual(a.history.map((h) => h.mean));
+  });
+
+  it('equals the native `evoswim train` with the same settings', () => {
+    if (!existsSync(NATIVE)) throw new Error(`${NATIVE} is missing: run \`cargo build --release\``);
+    const out = join(dir, 'trained.json');
+    const args = ['train', '--creature', CREATURE, '--path', PATH, '--seed', String(SMALL.seed), '--population', String(SMALL.population)];
+    args.push('--generations', String(SMALL.generations), '--steps', String(SMALL.steps), '--threads', '2', '--quiet', '--out', out);
+    const native = JSON.parse(execFileSync(NATIVE, args, { encoding: 'utf8' })) as { history: TrainStats[]; best_fitness: number };
+    const page = train(SMALL, 3, 5);
+    expect(page.history).toEqual(native.history);
+    expect(Math.min(...page.history.map((h) => h.best))).toBe(native.best_fitness);
+    expect(brainWeights(page.champion)).toEqual(brainWeights(readFileSync(out, 'utf8')));
+  });
+
+  it('stops with one line when an evaluation fails', () => {
+    expect(() =>
+      train(SMALL, 2, 1, () => {
+        throw new Error('boom\nline 2');
+      }),
+    ).toThrow(/evaluation failed: boom line 2; training stopped/);
+  });
+});

@@ -1,0 +1,103 @@
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { ADD_STEP, PRESETS, PathModel, parsePath } from '../../web/src/client/path-model';
+
+const root = new URL('../../', import.meta.url);
+
+describe('the path editor model', () => {
+  it('loads every shipped preset, and writes back what it read', () => {
+    for (const name of PRESETS) {
+      const text = readFileSync(new URL(`public/paths/${name}.json`, root), 'utf8');
+      const m = new PathModel();
+      m.load(text);
+      expect(m.length).toBeGreaterThanOrEqual(2);
+      expect(m.points[0]).toEqual([0, 0, 0]);
+      expect(m.problem()).toBeNull();
+      expect(parsePath(m.toJson()).points).toEqual(parsePath(text).points);
+    }
+  });
+
+  it('adds after the selected point, along the last segment, or between two points', () => {
+    const m = new PathModel([
+      [0, 0, 0],
+      [1, 0, 0],
+    ]);
+    m.select(1);
+    expect(m.add()).toBe(2);
+    expect(m.points[2]).toEqual([1 + ADD_STEP, 0, 0]);
+    m.select(0);
+    expect(m.add()).toBe(1);
+    expect(m.points[1]).toEqual([0.5, 0, 0]);
+    expect(m.length).toBe(4);
+    expect(m.problem()).toBeNull();
+    // From nothing: the origin, then one step along +x.
+    const e = new PathModel();
+    e.add();
+    e.add();
+    expect(e.points).toEqual([
+      [0, 0, 0],
+      [ADD_STEP, 0, 0],
+    ]);
+  });
+
+  it('moves points, ignoring non-finite coordinates and clamping far ones', () => {
+    const m = new PathModel([
+      [0, 0, 0],
+      [1, 0, 0],
+    ]);
+    expect(m.move(1, [2, Number.NaN, 3])).toBe(true);
+    expect(m.points[1]).toEqual([2, 0, 3]);
+    expect(m.move(5, [1, 1, 1])).toBe(false);
+    m.move(0, [1e9, -1e9, 0]);
+    expect(m.points[0]).toEqual([1000, -1000, 0]);
+    expect(() => parsePath(m.toJson())).not.toThrow();
+  });
+
+  it('deletes the selected point and selects the one before', () => {
+    const m = new PathModel([
+      [0, 0, 0],
+      [1, 0, 0],
+      [2, 0, 0],
+    ]);
+    m.select(2);
+    expect(m.remove()).toBe(true);
+    expect(m.selected).toBe(1);
+    expect(m.points).toEqual([
+      [0, 0, 0],
+      [1, 0, 0],
+    ]);
+    expect(m.problem()).toBeNull();
+  });
+
+  it('a path of fewer than 2 points cannot be followed, and says why', () => {
+    const m = new PathModel([
+      [0, 0, 0],
+      [1, 0, 0],
+    ]);
+    m.remove();
+    expect(m.length).toBe(1);
+    expect(m.problem()).toMatch(/1 point; it needs at least 2/);
+    expect(() => m.toJson()).toThrow(/at least 2/);
+    m.remove();
+    expect(m.selected).toBe(-1);
+    expect(m.remove()).toBe(false);
+    expect(m.problem()).toMatch(/0 points/);
+    const still = new PathModel([
+      [1, 1, 1],
+      [1, 1, 1],
+    ]);
+    expect(still.problem()).toMatch(/no length/);
+  });
+
+  it('rejects bad path JSON in one line and keeps what it had', () => {
+    const m = new PathModel([
+      [0, 0, 0],
+      [1, 0, 0],
+    ]);
+    expect(() => m.load('{')).toThrow(/^path: not JSON/);
+    expect(() => m.load('{"format":"evoswim-path","version":1,"points":[[0,0,0]]}')).toThrow(/needs at least 2/);
+    expect(() => m.load('{"format":"evoswim-path","version":1,"points":[[0,0,0],[1,"a",0]]}')).toThrow(/points\[1\]/);
+    expect(() => m.load('{"format":"x","version":1,"points":[]}')).toThrow(/format/);
+    expect(m.length).toBe(2);
+  });
+});

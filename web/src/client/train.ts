@@ -1,0 +1,245 @@
+// The training panel (stage 2): settings, Train / Stop, the figures, progress
+// and chart, talking to the training coordinator (worker/train.worker.ts). The
+// best brain so far swims the path in the scene (at most every few seconds).
+import { assertNever, errorText, type FromTrainer, type TrainPhase, type TrainSettings, type ToTrainer } from '../shared/protocol';
+import { parseWhole, RANGES } from './settings';
+import { TrainChart, type TrainPoint } from './train-chart';
+
+export interface TrainHost {
+  showError(message: string): void;
+  /** The creature to train (genome JSON) and the path (path JSON), or throws a one-line reason. */
+  subject(): Promise<{ genome: string; path: string; name: string }>;
+  /** Swim this genome on the current path (training started, or a better brain came). */
+  follow(genome: string, note: string): void;
+  /** Training finished or stopped with this champion: it is the creature to follow from now on. */
+  trained(genome: string): void;
+  setWorkers(n: number): void;
+}
+
+/** What the tests read (`window.__evoswim.training()`). */
+export interface TrainingView {
+  phase: TrainPhase | 'idle';
+  generation: number;
+  generations: number;
+  best: number | null;
+  chartPoints: number;
+}
+
+/** The page's small defaults; the paper's are population 200, 100 generations, 1000 steps. */
+export const TRAIN_DEFAULTS: TrainSettings = { seed: 1, population: 60, generations: 30, steps: 800 };
+const CHAMPION_EVERY_MS = 3000;
+
+function element<T extends HTMLElement>(id: string): T {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`the page has no #${id}`);
+  return el as T;
+}
+
+function fmt(x: number | null, digits: number): string {
+  return x !== null && Number.isFinite(x) ? x.toFixed(digits) : '–';
+}
+
+export class TrainPanel {
+  readonly #host: TrainHost;
+  readonly #workers: number;
+  readonly #ui = {
+    form: element<HTMLFormElement>('train-form'),
+    fields: element<HTMLFieldSetElement>('train-fields'),
+    seed: element<HTMLInputElement>('train-seed'),
+    population: element<HTMLInputElement>('train-population'),
+    generations: element<HTMLInputElement>('train-generations'),
+    steps: element<HTMLInputElement>('train-steps'),
+    start: element<HTMLButtonElement>('train-start'),
+    stop: element<HTMLButtonElement>('train-stop'),
+    progress: element<HTMLProgressElement>('train-progress'),
+    progressText: element('train-progress-text'),
+    status: element('train-status'),
+    // Shared with stage 1: whichever runs last writes them.
+    generation: element('generation'),
+    generationsOf: element('generations'),
+    best: element('best-fitness'),
+  };
+  readonly #chart: TrainChart;
+  #worker: Worker | null = null;
+  #run = 0;
+  #view: TrainingView = { phase: 'idle', generation: 0, generations: TRAIN_DEFAULTS.generations, best: null, chartPoints: 0 };
+  #starting = false;
+  #champion: string | null = null;
+  #championShownAt = -Infinity;
+  #championTimer: ReturnType<typeof setTimeout> | null = null;
+  #name = '';
+
+  constructor(host: TrainHost, workers: number) {
+    this.#host = host;
+    this.#workers = workers;
+    this.#chart = new TrainChart(element('train-chart'));
+    this.#ui.form.addEventListener('submit', (event) => {
+      event.preventDefault();
+      void this.#start();
+    });
+    this.#ui.stop.addEventListener('click', () => this.#send({ type: 'train-stop' }));
+    this.#render();
+  }
+
+  view(): TrainingView {
+    return { ...this.#view, chartPoints: this.#chart.points };
+  }
+
+  #settings(): TrainSettings {
+    const ui = this.#ui;
+    return {
+      seed: parseWhole(ui.seed.value, 'seed', RANGES.seed),
+      population: parseWhole(ui.population.value, 'population', RANGES.population),
+      generations: parseWhole(ui.generations.value, 'generations', RANGES.generations),
+      steps: parseWhole(ui.steps.value, 'steps', RANGES.steps),
+    };
+  }
+
+  async #start(): Promise<void> {
+    if (this.#view.phase === 'running' || this.#starting) return;
+    let settings: TrainSettings;
+    let subject: { genome: string; path: string; name: string };
+    this.#starting = true;
+    this.#render();
+    try {
+      settings = this.#settings();
+      subject = await this.#host.subject();
+    } catch (e) {
+      this.#host.showError(`Training: ${errorText(e)}`);
+      this.#starting = false;
+      this.#render();
+      return;
+    }
+    this.#starting = false;
+    this.#host.showError('');
+    this.#name = subject.name;
+    this.#champion = null;
+    this.#chart.setHistory([]);
+    Object.assign(this.#view, { phase: 'running', generation: 0, generations: settings.generations, best: null });
+    this.#progress(0, settings.population);
+    // The creature as it is swims the path until a trained brain comes.
+    this.#host.follow(subject.genome, `${subject.name} on the path, before training.`);
+    this.#championShownAt = performance.now();
+    this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers });
+    this.#render();
+  }
+
+  #send(msg: ToTrainer): void {
+    const worker = this.#worker ?? this.#make();
+    worker?.postMessage(msg);
+  }
+
+  #make(): Worker | null {
+    let worker: Worker;
+    try {
+      worker = new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' });
+    } catch (e) {
+      this.#host.showError(`The training worker could not start: ${errorText(e)}`);
+      return null;
+    }
+    worker.onmessage = (event: MessageEvent<FromTrainer>) => this.#onMessage(event.data);
+    worker.onerror = (event) => {
+      event.preventDefault();
+      this.#host.showError(`The training worker failed: ${event.message || 'it could not start'}`);
+      worker.terminate();
+      this.#worker = null;
+      this.#view.phase = 'idle';
+      this.#render();
+    };
+    worker.onmessageerror = () => this.#host.showError('The training worker sent a message that could not be read');
+    this.#worker = worker;
+    return worker;
+  }
+
+  #onMessage(msg: FromTrainer): void {
+    switch (msg.type) {
+      case 'train-snapshot': {
+        if (msg.run < this.#run) return;
+        this.#run = msg.run;
+        this.#view.phase = msg.phase;
+        this.#view.generation = msg.generation;
+        this.#view.generations = msg.generations;
+        this.#host.setWorkers(msg.workers);
+        let history: TrainPoint[] = [];
+        try {
+          history = JSON.parse(msg.history) as TrainPoint[];
+        } catch (e) {
+          this.#host.showError(`Training: unreadable history (${errorText(e)})`);
+        }
+        this.#chart.setHistory(history);
+        const bests = history.map((h) => h.best).filter(Number.isFinite);
+        this.#view.best = bests.length ? Math.min(...bests) : null;
+        this.#progress(msg.evaluated, msg.toEvaluate);
+        if (msg.champion !== null && msg.champion !== this.#champion) {
+          this.#champion = msg.champion;
+          this.#queueChampion();
+        }
+        if (msg.phase !== 'running') {
+          this.#championNow();
+          if (this.#champion) this.#host.trained(this.#champion);
+        }
+        this.#render();
+        return;
+      }
+      case 'train-progress':
+        if (msg.run < this.#run) return;
+        this.#view.generation = msg.generation;
+        this.#host.setWorkers(msg.workers);
+        this.#progress(msg.evaluated, msg.toEvaluate);
+        this.#ui.generation.textContent = String(msg.generation);
+        return;
+      case 'train-error':
+        this.#host.setWorkers(msg.workers);
+        this.#host.showError(`Training: ${msg.message}`);
+        this.#render();
+        return;
+      default:
+        assertNever(msg);
+    }
+  }
+
+  #queueChampion(): void {
+    const wait = this.#championShownAt + CHAMPION_EVERY_MS - performance.now();
+    if (wait <= 0) this.#championNow();
+    else this.#championTimer ??= setTimeout(() => this.#championNow(), wait);
+  }
+
+  #championNow(): void {
+    if (this.#championTimer !== null) clearTimeout(this.#championTimer);
+    this.#championTimer = null;
+    const c = this.#champion;
+    if (c === null) return;
+    this.#championShownAt = performance.now();
+    this.#host.follow(c, `${this.#name} with its best brain so far (generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`);
+  }
+
+  #progress(evaluated: number, toEvaluate: number): void {
+    this.#ui.progress.max = Math.max(1, toEvaluate);
+    this.#ui.progress.value = evaluated;
+    this.#ui.progressText.textContent = `${evaluated} / ${toEvaluate}`;
+  }
+
+  #render(): void {
+    const v = this.#view;
+    const ui = this.#ui;
+    const active = v.phase === 'running';
+    ui.fields.disabled = active;
+    ui.start.disabled = active || this.#starting;
+    ui.stop.disabled = !active;
+    if (v.phase !== 'idle') {
+      ui.generation.textContent = String(v.generation);
+      ui.generationsOf.textContent = String(v.generations);
+      ui.best.textContent = fmt(v.best, 3);
+    }
+    ui.status.textContent =
+      v.phase === 'idle'
+        ? this.#starting
+          ? 'Starting…'
+          : `Press Train to train the creature's brain on the path in ${this.#workers} worker${this.#workers === 1 ? '' : 's'}.`
+        : v.phase === 'running'
+          ? `Training generation ${v.generation} of ${v.generations} (lower fitness is better).`
+          : v.phase === 'stopped'
+            ? `Stopped at generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
+            : `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}. Choose another path to see it follow that one.`;
+  }
+}
