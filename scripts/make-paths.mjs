@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // Writes the shipped paths in public/paths/ (the paper's Figure 13: a twisted S to
-// train on, a spiral and a heart to test on). Each starts at the origin; each is
+// train on, a spiral and a heart to test on; and a vertical S, a second training path). Each starts at the origin; each is
 // about 30 m long, about a minute of swimming for a stage-1 creature.
 //   node scripts/make-paths.mjs
 import { writeFileSync } from 'node:fs';
@@ -48,4 +48,9 @@ write(
     const y = 13 * Math.cos(t) - 5 * Math.cos(2 * t) - 2 * Math.cos(3 * t) - Math.cos(4 * t);
     return [0.32 * x, 0.32 * y, 0];
   }),
+);
+write(
+  'vertical-s',
+  'A training path for the several-paths remedy: an S in the vertical x-z plane (up, then down).',
+  range(40, (u) => [24 * u, 1.5 * Math.sin(Math.PI * u), 5 * Math.sin(2 * Math.PI * u)]),
 );

@@ -394,11 +394,20 @@ pub struct EvalContext {
     pub placement: Placement,
     pub settings: FollowSettings,
     pub hidden: usize,
+    /// More training paths (a remedy for the local optima of section 8): a brain
+    /// is then scored on every path, see [`combine`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra_paths: Vec<Vec<[f32; 3]>>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra_placements: Vec<Placement>,
+}
+
+fn to_path(points: &[[f32; 3]]) -> Result<Path, crate::error::InputError> {
+    Path::new(points.iter().map(|p| Vec3::from(*p)).collect())
 }
 
 impl EvalContext {
     pub fn evaluate(&self, weights: &[f32]) -> Result<FollowReport, crate::error::InputError> {
-        let path = Path::new(self.path_points.iter().map(|p| Vec3::from(*p)).collect())?;
         let dofs = develop(&self.creature).dofs();
         if weights.len() != crate::brain::chromosome_length(dofs, self.hidden) {
             return Err(crate::error::InputError::new(
@@ -406,18 +415,63 @@ impl EvalContext {
                 "do not fit the creature",
             ));
         }
+        if self.extra_paths.len() != self.extra_placements.len() {
+            return Err(crate::error::InputError::new(
+                "extra_placements",
+                "one placement per extra path",
+            ));
+        }
         let brain = BrainGene {
             hidden: self.hidden,
             weights: weights.to_vec(),
         };
-        Ok(follow(
+        let mut reports = vec![follow(
             &self.creature,
             Some(&brain),
-            &path,
+            &to_path(&self.path_points)?,
             &self.placement,
             &self.settings,
             &mut (),
-        ))
+        )];
+        for (points, place) in self.extra_paths.iter().zip(&self.extra_placements) {
+            reports.push(follow(
+                &self.creature,
+                Some(&brain),
+                &to_path(points)?,
+                place,
+                &self.settings,
+                &mut (),
+            ));
+        }
+        Ok(combine(&reports))
+    }
+}
+
+/// One score for a brain run on several paths: the worst group, the sum of the
+/// fitnesses (so each failure adds its P or Q), the mean distances and speeds, the
+/// least progress.
+pub fn combine(reports: &[FollowReport]) -> FollowReport {
+    if reports.len() == 1 {
+        return reports[0].clone();
+    }
+    let n = reports.len() as f64;
+    let group = reports
+        .iter()
+        .map(|r| r.group)
+        .max()
+        .unwrap_or(Group::Survivor);
+    FollowReport {
+        fitness: reports.iter().map(|r| r.fitness).sum(),
+        group,
+        integral: reports.iter().map(|r| r.integral).sum(),
+        steps: reports.iter().map(|r| r.steps).sum(),
+        mean_dmin: reports.iter().map(|r| r.mean_dmin).sum::<f64>() / n,
+        max_dmin: reports.iter().map(|r| r.max_dmin).fold(0.0, f64::max),
+        progress: reports.iter().map(|r| r.progress).fold(1.0, f64::min),
+        mean_path_speed: reports.iter().map(|r| r.mean_path_speed).sum::<f64>() / n,
+        heading_failure: reports.iter().any(|r| r.heading_failure),
+        blew_up: reports.iter().any(|r| r.blew_up),
+        body_length: reports[0].body_length,
     }
 }
 

@@ -158,8 +158,8 @@ fn a_brain_changes_the_swimming() {
         &path,
     )
     .unwrap();
-    let zero = run.evaluate(&run.population[0], &path);
-    let random = run.evaluate(&run.population[1], &path);
+    let zero = run.evaluate(&run.population[0]);
+    let random = run.evaluate(&run.population[1]);
     assert!(run.population[0].iter().all(|w| *w == 0.0));
     assert_ne!(zero.integral, random.integral);
 }
@@ -309,4 +309,53 @@ fn bad_paths_and_brains_are_refused() {
             "{err}"
         );
     }
+}
+
+#[test]
+fn the_shipped_follower_follows_a_path_straight_ahead() {
+    let g = creature("s-curve-follower");
+    assert!(g.brain.is_some());
+    let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, -15.0, 0.0)]).unwrap();
+    let (settings, place) = sim_core::follow::report_settings(&g, &path, None).unwrap();
+    let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
+    assert!(r.progress > 0.9, "{r:?}");
+    assert!(r.mean_dmin < r.body_length as f64, "{r:?}");
+    assert!(!r.blew_up);
+}
+
+#[test]
+fn several_training_paths_combine_into_one_score() {
+    use sim_core::follow::combine;
+    let a = report(Group::Survivor, -10.0);
+    let b = FollowReport {
+        progress: 0.5,
+        mean_dmin: 2.0,
+        ..report(Group::HeadingFailure, 1.0e6 + 1.0)
+    };
+    let c = combine(&[a.clone(), b.clone()]);
+    assert_eq!(c.group, Group::HeadingFailure);
+    assert_eq!(c.fitness, 1.0e6 - 9.0);
+    assert_eq!(c.progress, 0.0_f64.max(0.0).max(b.progress.min(a.progress)));
+    assert_eq!(combine(&[a.clone()]), a);
+    // A run with an extra path scores each brain on both.
+    let g = creature("swimmer-seed2");
+    let s = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(10.0, 0.0, 0.0)]).unwrap();
+    let t = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, 10.0, 0.0)]).unwrap();
+    let settings = TrainSettings {
+        population: 3,
+        generations: 1,
+        steps: 60,
+        ..Default::default()
+    };
+    let one = Stage2::new(settings.clone(), &g, &s).unwrap();
+    let both = Stage2::new(settings, &g, &s)
+        .unwrap()
+        .with_extra_paths(&[t]);
+    let w = &one.population[1];
+    let r1 = one.evaluate(w);
+    let r2 = both.evaluate(w);
+    assert_eq!(r2.steps, 2 * r1.steps);
+    assert_ne!(r1.fitness, r2.fitness);
+    let restored = Stage2::from_json(&both.to_json()).unwrap();
+    assert_eq!(restored.evaluate(w), r2);
 }

@@ -288,14 +288,7 @@ impl Training {
     /// What a pool worker needs to evaluate this generation's brains:
     /// pass it to `evaluate_brain` with a weight vector.
     pub fn context_json(&self) -> String {
-        serde_json::to_string(&sim_core::follow::EvalContext {
-            creature: self.0.creature.clone(),
-            path_points: self.0.path_points.clone(),
-            placement: self.0.placement,
-            settings: self.0.follow_settings(),
-            hidden: self.0.hidden,
-        })
-        .expect("serialises")
+        serde_json::to_string(&self.0.context()).expect("serialises")
     }
 
     /// `[{"index": i, "report": {...}}]`; true when a generation ended.

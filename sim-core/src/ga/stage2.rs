@@ -15,7 +15,7 @@
 use crate::brain::{chromosome_length, inputs, BrainGene, MAX_WEIGHT};
 use crate::development::develop;
 use crate::error::{check_range, InputError};
-use crate::follow::{follow, placement, FollowReport, FollowSettings, Group, Placement};
+use crate::follow::{placement, EvalContext, FollowReport, FollowSettings, Group, Placement};
 use crate::ga::selection::{roulette, tournament};
 use crate::ga::vector::{crossover_points, mutate_weights};
 use crate::genotype::Genotype;
@@ -147,6 +147,11 @@ pub struct Stage2 {
     pub creature: Genotype,
     pub path_points: Vec<[f32; 3]>,
     pub placement: Placement,
+    /// More training paths, if any (see `EvalContext`).
+    #[serde(default)]
+    pub extra_paths: Vec<Vec<[f32; 3]>>,
+    #[serde(default)]
+    pub extra_placements: Vec<Placement>,
     pub dofs: usize,
     pub hidden: usize,
     pub heading_limit: f32,
@@ -196,6 +201,8 @@ impl Stage2 {
             creature,
             path_points: path.points.iter().map(|p| p.to_array()).collect(),
             placement,
+            extra_paths: Vec::new(),
+            extra_placements: Vec::new(),
             dofs,
             hidden,
             generation: 0,
@@ -239,17 +246,35 @@ impl Stage2 {
         }
     }
 
+    /// Also trains on `paths` (each brain is scored on all of them).
+    pub fn with_extra_paths(mut self, paths: &[Path]) -> Stage2 {
+        for p in paths {
+            self.extra_placements
+                .push(placement(&self.creature, p, self.settings.dt));
+            self.extra_paths
+                .push(p.points.iter().map(|x| x.to_array()).collect());
+        }
+        self
+    }
+
+    /// What a worker needs to evaluate this generation's brains.
+    pub fn context(&self) -> EvalContext {
+        EvalContext {
+            creature: self.creature.clone(),
+            path_points: self.path_points.clone(),
+            placement: self.placement,
+            settings: self.follow_settings(),
+            hidden: self.hidden,
+            extra_paths: self.extra_paths.clone(),
+            extra_placements: self.extra_placements.clone(),
+        }
+    }
+
     /// Evaluates one weight vector of this generation. Pure.
-    pub fn evaluate(&self, weights: &[f32], path: &Path) -> FollowReport {
-        let brain = self.brain(weights);
-        follow(
-            &self.creature,
-            Some(&brain),
-            path,
-            &self.placement,
-            &self.follow_settings(),
-            &mut (),
-        )
+    pub fn evaluate(&self, weights: &[f32]) -> FollowReport {
+        self.context()
+            .evaluate(weights)
+            .expect("the population fits the creature")
     }
 
     pub fn ask(&self) -> Vec<(usize, &[f32])> {

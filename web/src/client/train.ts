@@ -23,6 +23,12 @@ export interface TrainingView {
   generations: number;
   best: number | null;
   chartPoints: number;
+  /** The pool size the coordinator reports. */
+  workers: number;
+  /** Brains evaluated in this run (what `evoswim train` counts as `evaluations`). */
+  evaluations: number;
+  /** Wall seconds from Train to now, or to the end. */
+  seconds: number;
 }
 
 /** The page's small defaults; the paper's are population 200, 100 generations, 1000 steps. */
@@ -62,7 +68,12 @@ export class TrainPanel {
   readonly #chart: TrainChart;
   #worker: Worker | null = null;
   #run = 0;
-  #view: TrainingView = { phase: 'idle', generation: 0, generations: TRAIN_DEFAULTS.generations, best: null, chartPoints: 0 };
+  #view: TrainingView = { phase: 'idle', generation: 0, generations: TRAIN_DEFAULTS.generations, best: null, chartPoints: 0, workers: 0, evaluations: 0, seconds: 0 };
+  /** Brains handed out per generation, and how many of the current one are back: `evaluations`. */
+  #asked = new Map<number, number>();
+  #current = { generation: 0, evaluated: 0 };
+  #startedAt: number | null = null;
+  #endedAt: number | null = null;
   #starting = false;
   #champion: string | null = null;
   #championShownAt = -Infinity;
@@ -72,6 +83,7 @@ export class TrainPanel {
   constructor(host: TrainHost, workers: number) {
     this.#host = host;
     this.#workers = workers;
+    this.#view.workers = workers;
     this.#chart = new TrainChart(element('train-chart'));
     this.#ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
@@ -82,7 +94,11 @@ export class TrainPanel {
   }
 
   view(): TrainingView {
-    return { ...this.#view, chartPoints: this.#chart.points };
+    let evaluations = this.#current.evaluated;
+    for (const [g, n] of this.#asked) if (g < this.#current.generation) evaluations += n;
+    const start = this.#startedAt;
+    const seconds = start === null ? 0 : ((this.#endedAt ?? performance.now()) - start) / 1000;
+    return { ...this.#view, chartPoints: this.#chart.points, evaluations, seconds };
   }
 
   #settings(): TrainSettings {
@@ -120,6 +136,10 @@ export class TrainPanel {
     // The creature as it is swims the path until a trained brain comes.
     this.#host.follow(subject.genome, `${subject.name} on the path, before training.`);
     this.#championShownAt = performance.now();
+    this.#asked.clear();
+    this.#current = { generation: 0, evaluated: 0 };
+    this.#startedAt = performance.now();
+    this.#endedAt = null;
     this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers });
     this.#render();
   }
@@ -159,7 +179,10 @@ export class TrainPanel {
         this.#view.phase = msg.phase;
         this.#view.generation = msg.generation;
         this.#view.generations = msg.generations;
+        this.#view.workers = msg.workers;
         this.#host.setWorkers(msg.workers);
+        this.#count(msg.generation, msg.evaluated, msg.toEvaluate);
+        if (msg.phase !== 'running') this.#endedAt ??= performance.now();
         let history: TrainPoint[] = [];
         try {
           history = JSON.parse(msg.history) as TrainPoint[];
@@ -184,7 +207,9 @@ export class TrainPanel {
       case 'train-progress':
         if (msg.run < this.#run) return;
         this.#view.generation = msg.generation;
+        this.#view.workers = msg.workers;
         this.#host.setWorkers(msg.workers);
+        this.#count(msg.generation, msg.evaluated, msg.toEvaluate);
         this.#progress(msg.evaluated, msg.toEvaluate);
         this.#ui.generation.textContent = String(msg.generation);
         return;
@@ -196,6 +221,11 @@ export class TrainPanel {
       default:
         assertNever(msg);
     }
+  }
+
+  #count(generation: number, evaluated: number, toEvaluate: number): void {
+    if (toEvaluate > 0) this.#asked.set(generation, toEvaluate);
+    this.#current = { generation, evaluated };
   }
 
   #queueChampion(): void {

@@ -379,6 +379,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         &[
             "--creature",
             "--path",
+            "--also-paths",
             "--seed",
             "--population",
             "--generations",
@@ -411,15 +412,25 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         .build()
         .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
     let start = std::time::Instant::now();
+    // More training paths, comma-separated: each brain is scored on all of them.
+    let extra: Vec<sim_core::path::Path> = match a.get("--also-paths") {
+        Some(list) => list
+            .split(',')
+            .filter(|f| !f.is_empty())
+            .map(load_path)
+            .collect::<Result<_, _>>()?,
+        None => Vec::new(),
+    };
     let mut run = Stage2::new(settings.clone(), &creature, &path)
-        .map_err(|e| Failure::Input(e.to_string()))?;
+        .map_err(|e| Failure::Input(e.to_string()))?
+        .with_extra_paths(&extra);
     let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
     while !run.is_done() {
         let asked = run.ask();
         let results: Vec<_> = pool.install(|| {
             asked
                 .par_iter()
-                .map(|(i, w)| (*i, run.evaluate(w, &path)))
+                .map(|(i, w)| (*i, run.evaluate(w)))
                 .collect()
         });
         run.tell(results)
@@ -438,10 +449,12 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         .unwrap_or_else(|| serde_json::json!({}));
     provenance["stage2"] = serde_json::json!({
         "made_by": format!(
-            "evoswim train --creature {creature_file} --path {path_file} --seed {} --population {} --generations {} --steps {}",
+            "evoswim train --creature {creature_file} --path {path_file}{} --seed {} --population {} --generations {} --steps {}",
+            a.get("--also-paths").map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
             settings.seed, settings.population, settings.generations, settings.steps
         ),
         "path": path_file,
+        "also_paths": a.get("--also-paths"),
         "settings": settings,
         "fitness": champion.report.fitness,
         "generation": champion.generation,
