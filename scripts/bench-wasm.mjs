@@ -4,7 +4,7 @@
 // Times whole evaluations (500 steps, dt 0.05) of one creature, each in a fresh
 // world, after a warm-up (fresh instances run slower at first), and prints the
 // `evoswim bench` fields as one JSON object on the last line of stdout.
-import { UsageError, oneLine, parseFlags, parseSteps } from './lib/args.mjs';
+import { UsageError, runCli, parseFlags, parseSteps } from './lib/args.mjs';
 import { readCreature } from './lib/files.mjs';
 import { loadPkg } from './lib/wasm-node.mjs';
 
@@ -46,12 +46,4 @@ async function main(argv) {
   );
 }
 
-main(process.argv.slice(2)).catch((e) => {
-  if (e instanceof UsageError) {
-    process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
-    process.exitCode = 2;
-  } else {
-    process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
-    process.exitCode = 1;
-  }
-});
+runCli(main);

@@ -3,7 +3,7 @@
 //   npm run --silent follow:wasm -- --creature FILE --path FILE [--steps N]
 // Prints the same JSON as the native command, bit for bit. Bad input: one line
 // `error: <file or flag>: <message>` on stderr, exit 2.
-import { UsageError, oneLine, parseFlags, parseSteps } from './lib/args.mjs';
+import { UsageError, runCli, parseFlags, parseSteps } from './lib/args.mjs';
 import { readCreature } from './lib/files.mjs';
 import { loadPkg } from './lib/wasm-node.mjs';
 
@@ -31,12 +31,4 @@ async function main(argv) {
   process.stdout.write(`${json}\n`);
 }
 
-main(process.argv.slice(2)).catch((e) => {
-  if (e instanceof UsageError) {
-    process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
-    process.exitCode = 2;
-  } else {
-    process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
-    process.exitCode = 1;
-  }
-});
+runCli(main);

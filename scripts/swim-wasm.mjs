@@ -3,7 +3,7 @@
 //   npm run --silent swim:wasm -- --creature FILE [--steps 500] [--dt 0.05]
 // Prints the JSON swim_json returns, exactly, plus a newline: the same bytes as the
 // native CLI. Bad input: one line `error: <file or flag>: <message>` on stderr, exit 2.
-import { UsageError, oneLine, parseDt, parseFlags, parseSteps } from './lib/args.mjs';
+import { UsageError, runCli, parseDt, parseFlags, parseSteps } from './lib/args.mjs';
 import { loadPkg } from './lib/wasm-node.mjs';
 import { readCreature } from './lib/files.mjs';
 
@@ -32,17 +32,4 @@ async function main(argv) {
   return 0;
 }
 
-main(process.argv.slice(2)).then(
-  (code) => {
-    process.exitCode = code;
-  },
-  (e) => {
-    if (e instanceof UsageError) {
-      process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
-      process.exitCode = 2;
-    } else {
-      process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
-      process.exitCode = 1;
-    }
-  },
-);
+runCli(main);

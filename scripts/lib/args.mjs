@@ -69,3 +69,24 @@ export function parseDt(text, what = '--dt') {
 export function oneLine(message) {
   return String(message).replace(/\s*[\r\n]+\s*/g, ' ').trim();
 }
+
+/**
+ * Runs a command's `main` the contract's way: a UsageError is one `error:` line
+ * naming the file or flag, exit 2; any other failure one `error:` line, exit 1.
+ */
+export function runCli(main) {
+  main(process.argv.slice(2)).then(
+    (code) => {
+      process.exitCode = code ?? 0;
+    },
+    (e) => {
+      if (e instanceof UsageError) {
+        process.stderr.write(`error: ${oneLine(e.what)}: ${oneLine(e.message)}\n`);
+        process.exitCode = 2;
+      } else {
+        process.stderr.write(`error: ${oneLine(e?.message ?? e)}\n`);
+        process.exitCode = 1;
+      }
+    },
+  );
+}

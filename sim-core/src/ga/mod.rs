@@ -15,3 +15,29 @@ pub mod selection;
 pub mod stage1;
 pub mod stage2;
 pub mod vector;
+
+use crate::error::InputError;
+
+/// The bounds every GA run shares: population 2 to 10,000, 1 to 100,000
+/// generations, and a valid run length and time step.
+pub fn check_run(
+    population: usize,
+    generations: u32,
+    steps: u32,
+    dt: f32,
+) -> Result<(), InputError> {
+    if !(2..=10_000).contains(&population) {
+        return Err(InputError::new(
+            "population",
+            format!("{population} is out of range [2, 10000]"),
+        ));
+    }
+    if !(1..=100_000).contains(&generations) {
+        return Err(InputError::new(
+            "generations",
+            format!("{generations} is out of range [1, 100000]"),
+        ));
+    }
+    crate::swim::check_steps(steps)?;
+    crate::world::check_dt(dt)
+}

@@ -66,20 +66,7 @@ impl Default for EvolveSettings {
 
 impl EvolveSettings {
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(2..=10_000).contains(&self.population) {
-            return Err(InputError::new(
-                "population",
-                format!("{} is out of range [2, 10000]", self.population),
-            ));
-        }
-        if !(1..=100_000).contains(&self.generations) {
-            return Err(InputError::new(
-                "generations",
-                format!("{} is out of range [1, 100000]", self.generations),
-            ));
-        }
-        crate::swim::check_steps(self.steps)?;
-        crate::world::check_dt(self.dt)?;
+        crate::ga::check_run(self.population, self.generations, self.steps, self.dt)?;
         for (name, x) in [
             ("elite_fraction", self.elite_fraction),
             ("copy_rate", self.copy_rate),

@@ -76,20 +76,7 @@ impl Default for TrainSettings {
 
 impl TrainSettings {
     pub fn validate(&self) -> Result<(), InputError> {
-        if !(2..=10_000).contains(&self.population) {
-            return Err(InputError::new(
-                "population",
-                format!("{} is out of range [2, 10000]", self.population),
-            ));
-        }
-        if !(1..=100_000).contains(&self.generations) {
-            return Err(InputError::new(
-                "generations",
-                format!("{} is out of range [1, 100000]", self.generations),
-            ));
-        }
-        crate::swim::check_steps(self.steps)?;
-        crate::world::check_dt(self.dt)?;
+        crate::ga::check_run(self.population, self.generations, self.steps, self.dt)?;
         check_range("hidden_factor", self.hidden_factor, (1.0, 2.0))?;
         check_range("alpha", self.alpha, (0.0, 1.0))?;
         check_range(

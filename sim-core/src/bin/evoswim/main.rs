@@ -225,10 +225,7 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     let threads = a.u32_in("--threads", 1, 1, 256)? as usize;
     let genotype = load_genome(path)?;
     let settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let pool = thread_pool(threads)?;
     let one = |_: u32| {
         let t = Instant::now();
         let r = swim_with(&genotype, &settings, |_| {});
@@ -290,10 +287,7 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
         ..defaults
     };
     let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let pool = thread_pool(threads)?;
     let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
     let eval = settings.eval();
     let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
@@ -366,6 +360,14 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     })))
 }
 
+/// The rayon pool evaluations run in; `threads` never changes a result.
+fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))
+}
+
 fn default_threads() -> u32 {
     std::thread::available_parallelism().map_or(1, |n| n.get() as u32)
 }
@@ -407,10 +409,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         ..Default::default()
     };
     let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Failure::Internal(format!("thread pool: {e}")))?;
+    let pool = thread_pool(threads)?;
     let start = std::time::Instant::now();
     // More training paths, comma-separated: each brain is scored on all of them.
     let extra: Vec<sim_core::path::Path> = match a.get("--also-paths") {
