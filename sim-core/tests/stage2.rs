@@ -326,7 +326,7 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
 #[test]
 fn several_training_paths_combine_into_one_score() {
     use sim_core::follow::combine;
-    let a = report(Group::Survivor, -10.0);
+    let a = FollowReport { progress: 0.8, ..report(Group::Survivor, -10.0) };
     let b = FollowReport {
         progress: 0.5,
         mean_dmin: 2.0,
@@ -335,8 +335,9 @@ fn several_training_paths_combine_into_one_score() {
     let c = combine(&[a.clone(), b.clone()]);
     assert_eq!(c.group, Group::HeadingFailure);
     assert_eq!(c.fitness, 1.0e6 - 9.0);
-    assert_eq!(c.progress, 0.0_f64.max(0.0).max(b.progress.min(a.progress)));
-    assert_eq!(combine(&[a.clone()]), a);
+    assert_eq!(c.progress, 0.5, "the least progress");
+    assert_eq!(c.mean_dmin, 1.0, "the mean distance");
+    assert_eq!(combine(std::slice::from_ref(&a)), a);
     // A run with an extra path scores each brain on both.
     let g = creature("swimmer-seed2");
     let s = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(10.0, 0.0, 0.0)]).unwrap();
