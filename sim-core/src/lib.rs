@@ -15,6 +15,7 @@ pub mod follow;
 pub mod ga;
 pub mod genotype;
 pub mod mass;
+pub mod mjcf;
 pub mod path;
 pub mod random;
 pub mod ranges;

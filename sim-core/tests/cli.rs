@@ -409,3 +409,17 @@ fn evolve_refuses_bad_settings() {
         "--threads",
     );
 }
+
+#[test]
+fn mjcf_exports_the_developed_body() {
+    let g = write("mjcf.json", &valid_genome().to_string());
+    let out = tmp("body.xml");
+    let o = run(&["mjcf", "--creature", &g, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let xml = std::fs::read_to_string(out).unwrap();
+    assert!(xml.starts_with("<mujoco") && xml.trim_end().ends_with("</mujoco>"));
+    assert_eq!(xml.matches("<body ").count() as u64, r["body_parts"].as_u64().unwrap());
+    assert_eq!(xml.matches("<position ").count() as u64, r["dofs"].as_u64().unwrap());
+    assert_refused(&run(&["mjcf"]), "--creature");
+}

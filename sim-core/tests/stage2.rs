@@ -326,7 +326,10 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
 #[test]
 fn several_training_paths_combine_into_one_score() {
     use sim_core::follow::combine;
-    let a = FollowReport { progress: 0.8, ..report(Group::Survivor, -10.0) };
+    let a = FollowReport {
+        progress: 0.8,
+        ..report(Group::Survivor, -10.0)
+    };
     let b = FollowReport {
         progress: 0.5,
         mean_dmin: 2.0,

@@ -16,7 +16,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 const USAGE: &str =
-    "usage: evoswim <random|drag|swim|evolve|train|follow|bench> [options]  (see README.md)";
+    "usage: evoswim <random|drag|swim|evolve|train|follow|mjcf|bench> [options]  (see README.md)";
 
 enum Failure {
     /// Bad input: exit 2.
@@ -62,6 +62,7 @@ fn run(raw: &[String]) -> Result<String, Failure> {
         "evolve" => cmd_evolve(rest),
         "train" => cmd_train(rest),
         "follow" => cmd_follow(rest),
+        "mjcf" => cmd_mjcf(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             std::process::exit(0)
@@ -534,4 +535,27 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
         write_file(p, &buf)?;
     }
     Ok(report_json(&report, &creature, &path, &place, &settings))
+}
+
+/// The developed body as a MuJoCo model: to FILE with `--out` (then a JSON summary
+/// on stdout), or the XML itself on stdout.
+fn cmd_mjcf(raw: &[String]) -> Result<String, Failure> {
+    let a = Args::parse(raw, &["--creature", "--out", "--dt"], &["--quiet"])?;
+    let path = a.required("--creature")?;
+    let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
+    let genotype = load_genome(path)?;
+    let ph = sim_core::development::develop(&genotype);
+    let xml = sim_core::mjcf::to_mjcf(&ph, dt, path);
+    match a.get("--out") {
+        Some(out) => {
+            write_file(out, &xml)?;
+            Ok(to_json(serde_json::json!({
+                "out": out,
+                "body_parts": ph.parts.len(),
+                "dofs": ph.dofs(),
+                "dt": dt,
+            })))
+        }
+        None => Ok(xml.trim_end().to_string()),
+    }
 }
