@@ -1,0 +1,47 @@
+"""MuJoCo's cost per step on the model `evoswim mjcf` exported, beside evoswim's
+own `bench` figures for the same creature; prints one JSON object.
+
+Each evaluation is 500 steps of the model's own time step from a fresh state, as
+`evoswim bench` runs them; the actuators follow a sine so the joints move.
+"""
+import json
+import math
+import sys
+import time
+
+import mujoco
+
+
+def main() -> None:
+    xml, evals, ours = sys.argv[1], int(sys.argv[2]), json.loads(sys.argv[3])
+    model = mujoco.MjModel.from_xml_path(xml)
+    data = mujoco.MjData(model)
+    lo, hi = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
+
+    def evaluation() -> None:
+        mujoco.mj_resetData(model, data)
+        for k in range(500):
+            s = math.sin(2 * math.pi * k * model.opt.timestep / 0.8)
+            data.ctrl[:] = lo + (hi - lo) * (0.5 + 0.5 * s)
+            mujoco.mj_step(model, data)
+
+    evaluation()  # warm up
+    start = time.perf_counter()
+    for _ in range(evals):
+        evaluation()
+    seconds = time.perf_counter() - start
+    mj = seconds * 1e6 / (evals * 500)
+    print(json.dumps({
+        "creature_bodies": model.nbody - 1,
+        "dofs": model.nu,
+        "timestep": model.opt.timestep,
+        "mujoco_version": mujoco.__version__,
+        "mujoco_micros_per_step": mj,
+        "evoswim_micros_per_step": ours["micros_per_step"],
+        "ratio_evoswim_over_mujoco": ours["micros_per_step"] / mj,
+        "finite": bool(all(math.isfinite(x) for x in data.qpos)),
+    }, indent=2))
+
+
+if __name__ == "__main__":
+    main()
