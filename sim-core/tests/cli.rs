@@ -419,7 +419,13 @@ fn mjcf_exports_the_developed_body() {
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let xml = std::fs::read_to_string(out).unwrap();
     assert!(xml.starts_with("<mujoco") && xml.trim_end().ends_with("</mujoco>"));
-    assert_eq!(xml.matches("<body ").count() as u64, r["body_parts"].as_u64().unwrap());
-    assert_eq!(xml.matches("<position ").count() as u64, r["dofs"].as_u64().unwrap());
+    assert_eq!(
+        xml.matches("<body ").count() as u64,
+        r["body_parts"].as_u64().unwrap()
+    );
+    assert_eq!(
+        xml.matches("<position ").count() as u64,
+        r["dofs"].as_u64().unwrap()
+    );
     assert_refused(&run(&["mjcf"]), "--creature");
 }
