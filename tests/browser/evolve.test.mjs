@@ -111,7 +111,8 @@ describe('stage 1 evolution in Chromium', () => {
     assert.equal(await pause.textContent(), 'Pause evolution');
     await pause.focus();
     await page.keyboard.press('Enter');
-    assert.equal(await pause.textContent(), 'Continue evolution');
+    // The label changes when the coordinator answers that it is pausing.
+    await waitFor('the button offers to continue', () => document.querySelector('[data-testid="evolve-pause"]').textContent === 'Continue evolution', undefined, 30_000);
     assert.equal(await pause.getAttribute('aria-pressed'), 'true');
     // Paused once the evaluations in flight are back, and the state is in IndexedDB.
     await waitFor('paused and saved', () => {

@@ -49,65 +49,95 @@ export function validateGenome(genome: string): string {
   return pkg.validate_genome_json(genome);
 }
 
-/** One creature stepping in its own world. Owns wasm memory: call `free()` when done. */
-export class Swimmer {
-  #raw: pkg.Swimmer | null;
-  readonly bodyParts: number;
-  readonly centralBody: number;
+/** What `Swimmer` and `Follower` share of their wasm-bindgen classes. */
+interface RawBody {
+  body_parts(): number;
+  central_body(): number;
+  shapes(): Float32Array;
+  step(n: number): boolean;
+  poses(): Float32Array;
+  com(): Float32Array;
+  steps(): number;
+  blew_up(): boolean;
+  free(): void;
+}
 
-  /** Throws an Error with a one-line message for a bad genome or dt. */
-  constructor(genome: string, dt: number) {
-    this.#raw = new pkg.Swimmer(genome, dt);
-    this.bodyParts = this.#raw.body_parts();
-    this.centralBody = this.#raw.central_body();
+/** A wrapper of a wasm-bindgen object `R`, named `name` in errors. Owns wasm memory: call `free()` when done. */
+abstract class Owned<R extends { free(): void }> {
+  #raw: R | null;
+  readonly #name: string;
+
+  protected constructor(raw: R, name: string) {
+    this.#raw = raw;
+    this.#name = name;
   }
 
-  get #live(): pkg.Swimmer {
-    if (!this.#raw) throw new Error('Swimmer used after free()');
+  protected get live(): R {
+    if (!this.#raw) throw new Error(`${this.#name} used after free()`);
     return this.#raw;
-  }
-
-  /** `[radius, length]` per part (length without the hemispherical caps). */
-  shapes(): Float32Array {
-    return this.#live.shapes();
-  }
-
-  /** Advances `n` fixed steps; false once the run has blown up. */
-  step(n: number): boolean {
-    return this.#live.step(n);
-  }
-
-  /** A fresh array of 7 floats per part: x, y, z, qx, qy, qz, qw (capsule axis = local z). */
-  poses(): Float32Array {
-    return this.#live.poses();
-  }
-
-  com(): [number, number, number] {
-    const c = this.#live.com();
-    return [c[0] ?? NaN, c[1] ?? NaN, c[2] ?? NaN];
-  }
-
-  steps(): number {
-    return this.#live.steps();
-  }
-
-  /** Simulated seconds so far. */
-  time(): number {
-    return this.#live.time();
-  }
-
-  blewUp(): boolean {
-    return this.#live.blew_up();
-  }
-
-  /** Equation 10 fitness so far. */
-  fitness(): number {
-    return this.#live.fitness();
   }
 
   free(): void {
     this.#raw?.free();
     this.#raw = null;
+  }
+}
+
+/** A creature in its own world (`Swimmer`, `Follower`). Owns wasm memory: call `free()` when done. */
+abstract class Body<R extends RawBody> extends Owned<R> {
+  readonly bodyParts: number;
+  readonly centralBody: number;
+
+  protected constructor(raw: R, name: string) {
+    super(raw, name);
+    this.bodyParts = raw.body_parts();
+    this.centralBody = raw.central_body();
+  }
+
+  /** `[radius, length]` per part (length without the hemispherical caps). */
+  shapes(): Float32Array {
+    return this.live.shapes();
+  }
+
+  /** Advances `n` fixed steps; false once the run has blown up. */
+  step(n: number): boolean {
+    return this.live.step(n);
+  }
+
+  /** A fresh array of 7 floats per part: x, y, z, qx, qy, qz, qw (capsule axis = local z). */
+  poses(): Float32Array {
+    return this.live.poses();
+  }
+
+  com(): [number, number, number] {
+    const c = this.live.com();
+    return [c[0] ?? NaN, c[1] ?? NaN, c[2] ?? NaN];
+  }
+
+  steps(): number {
+    return this.live.steps();
+  }
+
+  blewUp(): boolean {
+    return this.live.blew_up();
+  }
+}
+
+/** One creature stepping in its own world. Owns wasm memory: call `free()` when done. */
+export class Swimmer extends Body<pkg.Swimmer> {
+  /** Throws an Error with a one-line message for a bad genome or dt. */
+  constructor(genome: string, dt: number) {
+    super(new pkg.Swimmer(genome, dt), 'Swimmer');
+  }
+
+  /** Simulated seconds so far. */
+  time(): number {
+    return this.live.time();
+  }
+
+  /** Equation 10 fitness so far. */
+  fitness(): number {
+    return this.live.fitness();
   }
 }
 
@@ -148,15 +178,60 @@ export interface Asked {
   genome: string;
 }
 
+/** What `Evolution` and `Training` share of their wasm-bindgen classes. */
+interface RawGa {
+  tell_json(resultsJson: string): boolean;
+  generation(): number;
+  generations(): number;
+  is_done(): boolean;
+  state_json(): string;
+  history_json(): string;
+  champion_genome_json(): string | undefined;
+  free(): void;
+}
+
+/** A genetic algorithm, ask/tell (`Evolution`, `Training`). Owns wasm memory: call `free()` when done. */
+abstract class GaRun<R extends RawGa> extends Owned<R> {
+  /**
+   * Tells back results, `[{"index": i, "evaluation": {...}}]` (`Evolution`) or
+   * `[{"index": i, "report": {...}}]` (`Training`); true when a generation ended.
+   */
+  tellJson(resultsJson: string): boolean {
+    return this.live.tell_json(resultsJson);
+  }
+
+  generation(): number {
+    return this.live.generation();
+  }
+
+  generations(): number {
+    return this.live.generations();
+  }
+
+  isDone(): boolean {
+    return this.live.is_done();
+  }
+
+  stateJson(): string {
+    return this.live.state_json();
+  }
+
+  historyJson(): string {
+    return this.live.history_json();
+  }
+
+  championGenomeJson(): string | null {
+    return this.live.champion_genome_json() ?? null;
+  }
+}
+
 /**
  * Stage 1's genetic algorithm, ask/tell (sim-core `Stage1`). The result is a
  * function of the settings only. Owns wasm memory: call `free()` when done.
  */
-export class Evolution {
-  #raw: pkg.Evolution | null;
-
+export class Evolution extends GaRun<pkg.Evolution> {
   private constructor(raw: pkg.Evolution) {
-    this.#raw = raw;
+    super(raw, 'Evolution');
   }
 
   /** A new run; `settingsJson` may hold any of sim-core's `EvolveSettings`. Throws a one-line Error. */
@@ -169,65 +244,26 @@ export class Evolution {
     return new Evolution(pkg.Evolution.from_state(stateJson));
   }
 
-  get #live(): pkg.Evolution {
-    if (!this.#raw) throw new Error('Evolution used after free()');
-    return this.#raw;
-  }
-
   /** The individuals still to evaluate in this generation (none once done). */
   ask(): Asked[] {
-    return JSON.parse(this.#live.ask_json()) as Asked[];
-  }
-
-  /** Tells back evaluations, `[{"index": i, "evaluation": {...}}]`; true when a generation ended. */
-  tellJson(resultsJson: string): boolean {
-    return this.#live.tell_json(resultsJson);
+    return JSON.parse(this.live.ask_json()) as Asked[];
   }
 
   /** The interim cull's threshold for this generation (pass it to every evaluation). */
   cullThreshold(): number | undefined {
-    return this.#live.cull_threshold();
-  }
-
-  generation(): number {
-    return this.#live.generation();
-  }
-
-  generations(): number {
-    return this.#live.generations();
+    return this.live.cull_threshold();
   }
 
   population(): number {
-    return this.#live.population();
-  }
-
-  isDone(): boolean {
-    return this.#live.is_done();
-  }
-
-  stateJson(): string {
-    return this.#live.state_json();
+    return this.live.population();
   }
 
   settingsJson(): string {
-    return this.#live.settings_json();
-  }
-
-  historyJson(): string {
-    return this.#live.history_json();
-  }
-
-  championGenomeJson(): string | null {
-    return this.#live.champion_genome_json() ?? null;
+    return this.live.settings_json();
   }
 
   championEvaluationJson(): string | null {
-    return this.#live.champion_evaluation_json() ?? null;
-  }
-
-  free(): void {
-    this.#raw?.free();
-    this.#raw = null;
+    return this.live.champion_evaluation_json() ?? null;
   }
 }
 
@@ -259,70 +295,27 @@ export function followJson(genome: string, path: string, steps?: number): string
 }
 
 /** A creature (with its brain, if the genome has one) swimming a path. Owns wasm memory: call `free()`. */
-export class Follower {
-  #raw: pkg.Follower | null;
-  readonly bodyParts: number;
-  readonly centralBody: number;
-
+export class Follower extends Body<pkg.Follower> {
   /** Throws an Error with a one-line message for a bad genome or path. */
   constructor(genome: string, path: string) {
-    this.#raw = new pkg.Follower(genome, path);
-    this.bodyParts = this.#raw.body_parts();
-    this.centralBody = this.#raw.central_body();
-  }
-
-  get #live(): pkg.Follower {
-    if (!this.#raw) throw new Error('Follower used after free()');
-    return this.#raw;
-  }
-
-  shapes(): Float32Array {
-    return this.#live.shapes();
-  }
-
-  step(n: number): boolean {
-    return this.#live.step(n);
-  }
-
-  poses(): Float32Array {
-    return this.#live.poses();
-  }
-
-  com(): [number, number, number] {
-    const c = this.#live.com();
-    return [c[0] ?? NaN, c[1] ?? NaN, c[2] ?? NaN];
+    super(new pkg.Follower(genome, path), 'Follower');
   }
 
   /** The current target point (a fresh array of 3). */
   target(): Float32Array {
-    return this.#live.target();
-  }
-
-  steps(): number {
-    return this.#live.steps();
-  }
-
-  blewUp(): boolean {
-    return this.#live.blew_up();
+    return this.live.target();
   }
 
   /** The follow report so far (progress, mean_dmin, ...), as JSON. */
   reportJson(): string {
-    return this.#live.report_json();
-  }
-
-  free(): void {
-    this.#raw?.free();
-    this.#raw = null;
+    return this.live.report_json();
   }
 }
 
 /** Stage 2's genetic algorithm, ask/tell (sim-core). Owns wasm memory: call `free()`. */
-export class Training {
-  #raw: pkg.Training | null;
-
+export class Training extends GaRun<pkg.Training> {
   private constructor(raw: pkg.Training) {
-    this.#raw = raw;
+    super(raw, 'Training');
   }
 
   /** A new run: settings JSON (missing fields take the paper's values), the creature and the path. Throws a one-line Error. */
@@ -334,56 +327,18 @@ export class Training {
     return new Training(pkg.Training.from_state(stateJson));
   }
 
-  get #live(): pkg.Training {
-    if (!this.#raw) throw new Error('Training used after free()');
-    return this.#raw;
-  }
-
   /** The indices still to evaluate in this generation. */
   ask(): number[] {
-    return JSON.parse(this.#live.ask_json()) as number[];
+    return JSON.parse(this.live.ask_json()) as number[];
   }
 
   weights(index: number): Float32Array {
-    return this.#live.weights(index);
+    return this.live.weights(index);
   }
 
   /** What a pool worker needs this generation (fetch again after every generation). */
   contextJson(): string {
-    return this.#live.context_json();
+    return this.live.context_json();
   }
 
-  /** `[{"index": i, "report": {...}}]`; true when a generation ended. */
-  tellJson(resultsJson: string): boolean {
-    return this.#live.tell_json(resultsJson);
-  }
-
-  generation(): number {
-    return this.#live.generation();
-  }
-
-  generations(): number {
-    return this.#live.generations();
-  }
-
-  isDone(): boolean {
-    return this.#live.is_done();
-  }
-
-  stateJson(): string {
-    return this.#live.state_json();
-  }
-
-  historyJson(): string {
-    return this.#live.history_json();
-  }
-
-  championGenomeJson(): string | null {
-    return this.#live.champion_genome_json() ?? null;
-  }
-
-  free(): void {
-    this.#raw?.free();
-    this.#raw = null;
-  }
 }

@@ -5,6 +5,7 @@
 // handed to the page to swim in the scene.
 import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromCoordinator, type ToCoordinator } from '../shared/protocol';
 import { FitnessChart } from './chart';
+import { startPageWorker } from './page-worker';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
 import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type RunStore, type SavedRun } from './store';
 
@@ -305,26 +306,20 @@ export class EvolvePanel {
   }
 
   #makeCoordinator(): Worker | null {
-    let worker: Worker;
-    try {
-      worker = new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' });
-    } catch (e) {
-      this.#host.showError(`The evolution worker could not start: ${errorText(e)}`);
-      return null;
-    }
-    worker.onmessage = (event: MessageEvent<FromCoordinator>) => this.#onMessage(event.data);
-    worker.onerror = (event) => {
-      event.preventDefault();
-      this.#host.showError(`The evolution worker failed: ${event.message || 'it could not start'}`);
-      // A new one is made on the next Evolve or Resume.
-      worker.terminate();
-      this.#coordinator = null;
-      this.#view.phase = 'idle';
-      this.#resuming = false;
-      this.#render();
-    };
-    worker.onmessageerror = () => this.#host.showError('The evolution worker sent a message that could not be read');
-    this.#coordinator = worker;
+    const worker = startPageWorker<FromCoordinator>(
+      'evolution',
+      () => new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' }),
+      (message) => this.#host.showError(message),
+      (msg) => this.#onMessage(msg),
+      () => {
+        // A new one is made on the next Evolve or Resume.
+        this.#coordinator = null;
+        this.#view.phase = 'idle';
+        this.#resuming = false;
+        this.#render();
+      },
+    );
+    if (worker) this.#coordinator = worker;
     return worker;
   }
 

@@ -3,6 +3,7 @@
 // best brain so far swims the path in the scene (at most every few seconds).
 import { assertNever, errorText, type FromTrainer, type TrainPhase, type TrainSettings, type ToTrainer } from '../shared/protocol';
 import { parseWhole, RANGES } from './settings';
+import { startPageWorker } from './page-worker';
 import { TrainChart, type TrainPoint } from './train-chart';
 
 export interface TrainHost {
@@ -150,24 +151,18 @@ export class TrainPanel {
   }
 
   #make(): Worker | null {
-    let worker: Worker;
-    try {
-      worker = new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' });
-    } catch (e) {
-      this.#host.showError(`The training worker could not start: ${errorText(e)}`);
-      return null;
-    }
-    worker.onmessage = (event: MessageEvent<FromTrainer>) => this.#onMessage(event.data);
-    worker.onerror = (event) => {
-      event.preventDefault();
-      this.#host.showError(`The training worker failed: ${event.message || 'it could not start'}`);
-      worker.terminate();
-      this.#worker = null;
-      this.#view.phase = 'idle';
-      this.#render();
-    };
-    worker.onmessageerror = () => this.#host.showError('The training worker sent a message that could not be read');
-    this.#worker = worker;
+    const worker = startPageWorker<FromTrainer>(
+      'training',
+      () => new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' }),
+      (message) => this.#host.showError(message),
+      (msg) => this.#onMessage(msg),
+      () => {
+        this.#worker = null;
+        this.#view.phase = 'idle';
+        this.#render();
+      },
+    );
+    if (worker) this.#worker = worker;
     return worker;
   }
 

@@ -21,7 +21,8 @@ import {
   type FromEvaluator,
   type ToCoordinator,
 } from '../shared/protocol';
-import { DEPTH, GenerationSchedule, batchSize } from './schedule';
+import { EvalPool, tellBatch, type Batch } from './pool';
+import { GenerationSchedule } from './schedule';
 
 /** What the coordinator needs of a run (web/src/wasm.ts's `Evolution`). */
 export interface EvolutionLike {
@@ -59,20 +60,6 @@ export interface CoordinatorDeps {
 /** Pool sizes the coordinator accepts. */
 export const MAX_WORKERS = 32;
 
-interface PoolWorker {
-  ready: boolean;
-  dead: boolean;
-  /** Batches out with this worker (of any run). */
-  batches: Set<number>;
-}
-
-interface Batch {
-  worker: number;
-  run: number;
-  generation: number;
-  indices: number[];
-}
-
 interface Run {
   evolution: EvolutionLike;
   steps: number;
@@ -102,9 +89,7 @@ export function resultsJson(results: readonly EvalResult[]): string {
 
 export class Coordinator {
   readonly #deps: CoordinatorDeps;
-  #pool: PoolWorker[] = [];
-  #batches = new Map<number, Batch>();
-  #nextBatch = 1;
+  readonly #pool = new EvalPool();
   #runs = 0;
   #run: Run | null = null;
 
@@ -114,7 +99,7 @@ export class Coordinator {
 
   /** Workers of the pool that have not failed. */
   get workers(): number {
-    return this.#pool.filter((w) => !w.dead).length;
+    return this.#pool.workers;
   }
 
   get phase(): EvolvePhase | 'idle' {
@@ -143,11 +128,10 @@ export class Coordinator {
 
   /** A message from pool worker `worker`. */
   fromEvaluator(worker: number, msg: FromEvaluator): void {
-    const w = this.#pool[worker];
-    if (!w || w.dead) return;
+    if (!this.#pool.alive(worker)) return;
     switch (msg.type) {
       case 'eval-ready':
-        w.ready = true;
+        this.#pool.setReady(worker);
         this.#progress();
         this.#pump();
         return;
@@ -165,15 +149,11 @@ export class Coordinator {
 
   /** Pool worker `worker` is gone (it could not load, or crashed): its work goes to the others. */
   workerFailed(worker: number, message: string): void {
-    const w = this.#pool[worker];
-    if (!w || w.dead) return;
-    w.dead = true;
-    w.ready = false;
-    for (const id of w.batches) this.#giveBack(id);
-    w.batches.clear();
+    if (!this.#pool.alive(worker)) return;
+    for (const batch of this.#pool.fail(worker)) this.#giveBack(batch);
     const left = this.workers;
     const run = this.#run;
-    let text = `Evaluation worker ${worker + 1} of ${this.#pool.length} failed: ${message}; ${left} left`;
+    let text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
     if (left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
       run.phase = 'paused';
       text += '; the run is paused (continue it to try new workers)';
@@ -221,11 +201,7 @@ export class Coordinator {
   }
 
   #ensurePool(count: number): void {
-    if (this.#pool.length === count && this.workers === count) return;
-    // A new pool: batches out with the old one will never come back.
-    this.#batches.clear();
-    this.#pool = Array.from({ length: count }, () => ({ ready: false, dead: false, batches: new Set<number>() }));
-    this.#deps.spawn(count);
+    this.#pool.ensure(count, (n) => this.#deps.spawn(n));
   }
 
   /**
@@ -273,7 +249,7 @@ export class Coordinator {
     if (!run || (run.phase !== 'paused' && run.phase !== 'pausing')) return;
     if (run.schedule === null && !this.#nextGeneration()) return;
     // Every worker failed: try a new pool of the same size.
-    if (this.workers === 0) this.#ensurePool(Math.max(1, this.#pool.length));
+    if (this.workers === 0) this.#ensurePool(Math.max(1, this.#pool.size));
     run.phase = run.evolution.isDone() ? 'done' : 'running';
     if (run.phase === 'done') this.#snapshot();
     else this.#progress();
@@ -284,37 +260,25 @@ export class Coordinator {
   #pump(): void {
     const run = this.#run;
     if (!run || run.phase !== 'running' || !run.schedule) return;
-    const schedule = run.schedule;
-    const ready = this.#pool.filter((w) => w.ready && !w.dead).length;
-    if (ready === 0) return;
-    for (let k = 0; k < this.#pool.length; k++) {
-      const w = this.#pool[k];
-      if (!w || !w.ready || w.dead) continue;
-      while (w.batches.size < DEPTH && schedule.waiting > 0) {
-        const items = schedule.take(batchSize(schedule.waiting, ready));
-        const id = this.#nextBatch++;
-        this.#batches.set(id, { worker: k, run: this.#runs, generation: run.evolution.generation(), indices: items.map((i) => i.index) });
-        w.batches.add(id);
-        this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, items });
-      }
-    }
+    this.#pool.pump(
+      run.schedule,
+      this.#runs,
+      () => run.evolution.generation(),
+      (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, items }),
+    );
   }
 
   /** Takes batch `id` back from its worker; returns it if it belongs to the current generation. */
   #takeBatch(worker: number, id: number): Batch | null {
-    const batch = this.#batches.get(id);
-    if (!batch || batch.worker !== worker) return null;
-    this.#batches.delete(id);
-    this.#pool[worker]?.batches.delete(id);
+    const batch = this.#pool.take(worker, id);
+    if (!batch) return null;
     const run = this.#run;
     if (!run || batch.run !== this.#runs || !run.schedule || batch.generation !== run.evolution.generation()) return null;
     return batch;
   }
 
-  #giveBack(id: number): void {
-    const batch = this.#batches.get(id);
-    if (!batch) return;
-    this.#batches.delete(id);
+  /** Batch `batch`, no longer out, waits again if it belongs to the current generation. */
+  #giveBack(batch: Batch): void {
     const run = this.#run;
     if (run?.schedule && batch.run === this.#runs && batch.generation === run.evolution.generation()) run.schedule.giveBack(batch.indices);
   }
@@ -327,21 +291,13 @@ export class Coordinator {
       return;
     }
     const schedule = run.schedule;
-    const mine = new Set(batch.indices);
-    const told = new Map<number, EvalResult>();
-    for (const r of results) if (mine.has(r.index) && !told.has(r.index)) told.set(r.index, r);
-    const accepted = [...told.values()];
     let ended: boolean;
     try {
-      ended = accepted.length > 0 && run.evolution.tellJson(resultsJson(accepted));
+      ended = tellBatch(schedule, batch, results, (accepted) => run.evolution.tellJson(resultsJson(accepted)));
     } catch (e) {
-      schedule.giveBack(batch.indices);
       this.#stop('evaluate', `an evaluation could not be told: ${errorText(e)}`);
       return;
     }
-    schedule.settle(accepted.map((r) => r.index));
-    // Any of the batch that did not come back waits again.
-    schedule.giveBack(batch.indices.filter((i) => !told.has(i)));
     if (ended) {
       if (!schedule.finished) {
         this.#stop('evaluate', 'the generation ended before every result was back');

@@ -18,7 +18,8 @@ import {
   type ToTrainer,
 } from '../shared/protocol';
 import { poolSize } from './coordinator';
-import { DEPTH, GenerationSchedule, batchSize } from './schedule';
+import { EvalPool, tellBatch, type Batch } from './pool';
+import { GenerationSchedule } from './schedule';
 
 /** What the coordinator needs of a run (web/src/wasm.ts's `Training`). */
 export interface TrainingLike {
@@ -45,19 +46,6 @@ export interface TrainerDeps {
   send(worker: number, msg: EvalBrainsMessage): void;
 }
 
-interface PoolWorker {
-  ready: boolean;
-  dead: boolean;
-  batches: Set<number>;
-}
-
-interface Batch {
-  worker: number;
-  run: number;
-  generation: number;
-  indices: number[];
-}
-
 interface Run {
   training: TrainingLike;
   phase: TrainPhase;
@@ -72,9 +60,7 @@ export function reportsJson(results: readonly EvalResult[]): string {
 
 export class Trainer {
   readonly #deps: TrainerDeps;
-  #pool: PoolWorker[] = [];
-  #batches = new Map<number, Batch>();
-  #nextBatch = 1;
+  readonly #pool = new EvalPool();
   #runs = 0;
   #run: Run | null = null;
 
@@ -83,7 +69,7 @@ export class Trainer {
   }
 
   get workers(): number {
-    return this.#pool.filter((w) => !w.dead).length;
+    return this.#pool.workers;
   }
 
   get phase(): TrainPhase | 'idle' {
@@ -108,11 +94,10 @@ export class Trainer {
   }
 
   fromEvaluator(worker: number, msg: FromEvaluator): void {
-    const w = this.#pool[worker];
-    if (!w || w.dead) return;
+    if (!this.#pool.alive(worker)) return;
     switch (msg.type) {
       case 'eval-ready':
-        w.ready = true;
+        this.#pool.setReady(worker);
         this.#pump();
         return;
       case 'eval-results':
@@ -128,14 +113,10 @@ export class Trainer {
   }
 
   workerFailed(worker: number, message: string): void {
-    const w = this.#pool[worker];
-    if (!w || w.dead) return;
-    w.dead = true;
-    w.ready = false;
-    for (const id of w.batches) this.#giveBack(id);
-    w.batches.clear();
+    if (!this.#pool.alive(worker)) return;
+    for (const batch of this.#pool.fail(worker)) this.#giveBack(batch);
     const left = this.workers;
-    const text = `Evaluation worker ${worker + 1} of ${this.#pool.length} failed: ${message}; ${left} left`;
+    const text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
     if (left === 0) {
       this.#stop(text);
       return;
@@ -160,12 +141,7 @@ export class Trainer {
     this.close();
     this.#runs++;
     this.#run = { training, phase: 'running', schedule: null, context: '' };
-    const count = poolSize(workers);
-    if (this.#pool.length !== count || this.workers !== count) {
-      this.#batches.clear();
-      this.#pool = Array.from({ length: count }, () => ({ ready: false, dead: false, batches: new Set<number>() }));
-      this.#deps.spawn(count);
-    }
+    this.#pool.ensure(poolSize(workers), (n) => this.#deps.spawn(n));
     if (!this.#nextGeneration()) return;
     this.#snapshot();
     this.#pump();
@@ -197,37 +173,26 @@ export class Trainer {
   #pump(): void {
     const run = this.#run;
     if (!run || run.phase !== 'running' || !run.schedule) return;
-    const schedule = run.schedule;
-    const ready = this.#pool.filter((w) => w.ready && !w.dead).length;
-    if (ready === 0) return;
-    for (let k = 0; k < this.#pool.length; k++) {
-      const w = this.#pool[k];
-      if (!w || !w.ready || w.dead) continue;
-      while (w.batches.size < DEPTH && schedule.waiting > 0) {
-        const taken = schedule.take(batchSize(schedule.waiting, ready));
-        const id = this.#nextBatch++;
-        this.#batches.set(id, { worker: k, run: this.#runs, generation: run.training.generation(), indices: taken.map((i) => i.index) });
-        w.batches.add(id);
+    this.#pool.pump(
+      run.schedule,
+      this.#runs,
+      () => run.training.generation(),
+      (k, id, taken) => {
         const items = taken.map(({ index }) => ({ index, weights: run.training.weights(index) }));
         this.#deps.send(k, { type: 'eval-brains', batch: id, context: run.context, items });
-      }
-    }
+      },
+    );
   }
 
   #takeBatch(worker: number, id: number): Batch | null {
-    const batch = this.#batches.get(id);
-    if (!batch || batch.worker !== worker) return null;
-    this.#batches.delete(id);
-    this.#pool[worker]?.batches.delete(id);
+    const batch = this.#pool.take(worker, id);
+    if (!batch) return null;
     const run = this.#run;
     if (!run || batch.run !== this.#runs || !run.schedule || batch.generation !== run.training.generation()) return null;
     return batch;
   }
 
-  #giveBack(id: number): void {
-    const batch = this.#batches.get(id);
-    if (!batch) return;
-    this.#batches.delete(id);
+  #giveBack(batch: Batch): void {
     const run = this.#run;
     if (run?.schedule && batch.run === this.#runs && batch.generation === run.training.generation()) run.schedule.giveBack(batch.indices);
   }
@@ -240,20 +205,13 @@ export class Trainer {
       return;
     }
     const schedule = run.schedule;
-    const mine = new Set(batch.indices);
-    const told = new Map<number, EvalResult>();
-    for (const r of results) if (mine.has(r.index) && !told.has(r.index)) told.set(r.index, r);
-    const accepted = [...told.values()];
     let ended: boolean;
     try {
-      ended = accepted.length > 0 && run.training.tellJson(reportsJson(accepted));
+      ended = tellBatch(schedule, batch, results, (accepted) => run.training.tellJson(reportsJson(accepted)));
     } catch (e) {
-      schedule.giveBack(batch.indices);
       this.#stop(`a report could not be told: ${errorText(e)}`);
       return;
     }
-    schedule.settle(accepted.map((r) => r.index));
-    schedule.giveBack(batch.indices.filter((i) => !told.has(i)));
     if (ended) {
       if (!schedule.finished) {
         this.#stop('the generation ended before every result was back');

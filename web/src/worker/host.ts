@@ -1,0 +1,78 @@
+// What both coordinator workers (evolve.worker.ts, train.worker.ts) do to meet
+// the worker scope: a pool of real evaluation workers (eval.worker.ts) for
+// their coordinator, and the page's messages handled once the simulation has
+// loaded in this worker's own wasm instance.
+import { errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
+import { initWeb } from '../wasm';
+
+/** What a pool's workers answer to (the `Coordinator` or the `Trainer`). */
+export interface PoolOwner {
+  fromEvaluator(worker: number, msg: FromEvaluator): void;
+  workerFailed(worker: number, message: string): void;
+}
+
+/**
+ * `spawn` and `send` for a coordinator's deps: workers named `${prefix}${i + 1}`,
+ * answering to `owner()`. A message from an ended pool's worker is dropped.
+ */
+export function evalWorkers(prefix: string, owner: () => PoolOwner): {
+  spawn(count: number): void;
+  send(worker: number, msg: ToEvaluator): void;
+} {
+  let pool: Worker[] = [];
+  /** Counts the pools made. */
+  let epoch = 0;
+  return {
+    send: (worker, msg) => pool[worker]?.postMessage(msg),
+    spawn: (count) => {
+      for (const w of pool) w.terminate();
+      const mine = ++epoch;
+      pool = Array.from({ length: count }, (_, i) => {
+        const w = new Worker(new URL('./eval.worker.ts', import.meta.url), { type: 'module', name: `${prefix}${i + 1}` });
+        w.onmessage = (event: MessageEvent<FromEvaluator>) => {
+          if (mine === epoch) owner().fromEvaluator(i, event.data);
+        };
+        w.onerror = (event) => {
+          event.preventDefault();
+          if (mine === epoch) owner().workerFailed(i, event.message || 'it could not start');
+        };
+        w.onmessageerror = () => {
+          if (mine === epoch) owner().workerFailed(i, 'it sent a message that could not be read');
+        };
+        return w;
+      });
+    },
+  };
+}
+
+/**
+ * Loads the simulation (the `what` worker's) and then hands each page message
+ * to `handle`; if loading failed, or `handle` throws, `error` says so (`loaded`
+ * false when the simulation never loaded).
+ */
+export function serveWhenLoaded<M>(
+  scope: { onmessage: ((event: MessageEvent<M>) => void) | null },
+  what: string,
+  handle: (msg: M) => void,
+  error: (msg: M, message: string, loaded: boolean) => void,
+): void {
+  // Resolves to null, or why it failed.
+  const ready: Promise<string | null> = initWeb().then(
+    () => null,
+    (e: unknown) => `the ${what} worker could not load the simulation: ${errorText(e)}`,
+  );
+  scope.onmessage = (event) => {
+    const msg = event.data;
+    void ready.then((failure) => {
+      if (failure !== null) {
+        error(msg, failure, false);
+        return;
+      }
+      try {
+        handle(msg);
+      } catch (e) {
+        error(msg, errorText(e), true);
+      }
+    });
+  };
+}
