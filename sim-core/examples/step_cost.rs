@@ -6,15 +6,41 @@ use sim_core::world::{Swimmer, WorldSettings};
 use std::time::Instant;
 
 fn main() {
-    let path = std::env::args().nth(1).unwrap_or_else(|| "public/creatures/reference.json".into());
+    let path = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "public/creatures/reference.json".into());
     let g = Genotype::from_json(&read_text_file(std::path::Path::new(&path)).unwrap()).unwrap();
     let base = WorldSettings::default();
     let cases = [
         ("default", base.clone()),
-        ("no momentum fix", WorldSettings { conserve_momentum: false, ..base.clone() }),
-        ("no joint limits", WorldSettings { joint_limits: false, ..base.clone() }),
-        ("no water", WorldSettings { water: false, ..base.clone() }),
-        ("no motors", WorldSettings { motors: false, ..base.clone() }),
+        (
+            "no momentum fix",
+            WorldSettings {
+                conserve_momentum: false,
+                ..base.clone()
+            },
+        ),
+        (
+            "no joint limits",
+            WorldSettings {
+                joint_limits: false,
+                ..base.clone()
+            },
+        ),
+        (
+            "no water",
+            WorldSettings {
+                water: false,
+                ..base.clone()
+            },
+        ),
+        (
+            "no motors",
+            WorldSettings {
+                motors: false,
+                ..base.clone()
+            },
+        ),
     ];
     for (name, ws) in cases {
         let run = || {
@@ -28,6 +54,9 @@ fn main() {
         for _ in 0..20 {
             run();
         }
-        println!("{name:18} {:6.1} us a step", t.elapsed().as_secs_f64() * 1e6 / 10_000.0);
+        println!(
+            "{name:18} {:6.1} us a step",
+            t.elapsed().as_secs_f64() * 1e6 / 10_000.0
+        );
     }
 }
