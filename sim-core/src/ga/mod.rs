@@ -41,3 +41,28 @@ pub fn check_run(
     crate::swim::check_steps(steps)?;
     crate::world::check_dt(dt)
 }
+
+/// Puts told results into a generation's slots (any order, any batches), counting
+/// each individual's first evaluation; `check` may refuse a result. Returns true
+/// when every slot is filled.
+pub fn record<T>(
+    slots: &mut [Option<T>],
+    total: &mut u64,
+    results: Vec<(usize, T)>,
+    check: impl Fn(&T) -> Result<(), InputError>,
+) -> Result<bool, InputError> {
+    for (i, r) in results {
+        if i >= slots.len() {
+            return Err(InputError::new(
+                "index",
+                format!("{i} is not in the population"),
+            ));
+        }
+        check(&r)?;
+        if slots[i].is_none() {
+            *total += 1;
+        }
+        slots[i] = Some(r);
+    }
+    Ok(slots.iter().all(|e| e.is_some()))
+}

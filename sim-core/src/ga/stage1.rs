@@ -200,22 +200,19 @@ impl Stage1 {
     /// Takes back evaluations (in any order, in any batches). When the generation is
     /// complete, records it and breeds the next. Returns true if a generation ended.
     pub fn tell(&mut self, results: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
-        for (i, e) in results {
-            if i >= self.population.len() {
-                return Err(InputError::new(
-                    "index",
-                    format!("{i} is not in the population"),
-                ));
-            }
-            if !e.fitness.is_finite() {
-                return Err(InputError::new("fitness", "is not finite"));
-            }
-            if self.evaluations[i].is_none() {
-                self.total_evaluations += 1;
-            }
-            self.evaluations[i] = Some(e);
-        }
-        if self.is_done() || self.evaluations.iter().any(|e| e.is_none()) {
+        let full = crate::ga::record(
+            &mut self.evaluations,
+            &mut self.total_evaluations,
+            results,
+            |e: &Evaluation| {
+                if e.fitness.is_finite() {
+                    Ok(())
+                } else {
+                    Err(InputError::new("fitness", "is not finite"))
+                }
+            },
+        )?;
+        if self.is_done() || !full {
             return Ok(false);
         }
         self.finish_generation();

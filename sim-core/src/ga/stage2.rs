@@ -277,19 +277,13 @@ impl Stage2 {
     }
 
     pub fn tell(&mut self, results: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
-        for (i, r) in results {
-            if i >= self.population.len() {
-                return Err(InputError::new(
-                    "index",
-                    format!("{i} is not in the population"),
-                ));
-            }
-            if self.evaluations[i].is_none() {
-                self.total_evaluations += 1;
-            }
-            self.evaluations[i] = Some(r);
-        }
-        if self.is_done() || self.evaluations.iter().any(|e| e.is_none()) {
+        let full = crate::ga::record(
+            &mut self.evaluations,
+            &mut self.total_evaluations,
+            results,
+            |_: &FollowReport| Ok(()),
+        )?;
+        if self.is_done() || !full {
             return Ok(false);
         }
         self.finish_generation();
