@@ -39,39 +39,90 @@ interface Outcome {
   batches: number[];
 }
 
+/** What goes wrong on the way: worker `worker` dies or hangs once `after` batches have been answered; or the page reloads. */
+type Fault = { kind: 'crash' | 'hang'; worker: number; after: number } | { kind: 'reload'; after: number };
+
 /** A whole run with `workers` fake workers, answering batches in an order drawn from `order`. */
-function train(settings: TrainSettings, workers: number, order: number, evaluate: EvaluateBrainFn = evaluateBrain): Outcome {
+function train(settings: TrainSettings, workers: number, order: number, evaluate: EvaluateBrainFn = evaluateBrain, fault?: Fault): Outcome {
   const posts: FromTrainer[] = [];
-  const inFlight: { worker: number; msg: EvalBrainsMessage }[] = [];
+  let inFlight: { worker: number; msg: EvalBrainsMessage }[] = [];
   let size = 0;
-  const trainer = new Trainer({
-    create: (s, g, p) => Training.create(s, g, p),
-    post: (m) => posts.push(m),
-    spawn: (n) => {
-      size = n;
-    },
-    send: (worker, msg) => {
-      if (worker < 0 || worker >= size) throw new Error(`sent to worker ${worker} of ${size}`);
-      inFlight.push({ worker, msg });
-    },
-  });
+  let clock = 0;
+  const respawned: number[] = [];
+  /** Replaced workers, to report ready once the coordinator's call is over. */
+  const starting: number[] = [];
+  const make = () =>
+    new Trainer({
+      create: (s, g, p) => Training.create(s, g, p),
+      restore: (state) => Training.restore(state),
+      post: (m) => posts.push(m),
+      spawn: (n) => {
+        size = n;
+        inFlight = [];
+      },
+      respawn: (worker) => {
+        respawned.push(worker);
+        starting.push(worker);
+        inFlight = inFlight.filter((f) => f.worker !== worker);
+      },
+      now: () => clock,
+      send: (worker, msg) => {
+        if (worker < 0 || worker >= size) throw new Error(`sent to worker ${worker} of ${size}`);
+        if (msg.type === 'eval-brains') inFlight.push({ worker, msg });
+      },
+    });
+  let trainer = make();
   trainers.push(trainer);
   trainer.fromPage({ type: 'train-start', settings, genome: readFileSync(CREATURE, 'utf8'), path: readFileSync(PATH, 'utf8'), workers });
   for (let i = 0; i < size; i++) trainer.fromEvaluator(i, { type: 'eval-ready' });
   const random = rng(order);
   const batches = new Array<number>(size).fill(0);
-  while (inFlight.length > 0) {
+  let answered = 0;
+  const started = () => {
+    for (let w = starting.shift(); w !== undefined; w = starting.shift()) trainer.fromEvaluator(w, { type: 'eval-ready' });
+  };
+  while (inFlight.length > 0 || starting.length > 0) {
+    started();
+    if (inFlight.length === 0) break;
+    if (fault && answered === fault.after) {
+      if (fault.kind === 'reload') {
+        // The tab is gone: all that is left is the last snapshot's state.
+        const saved = posts.filter((m): m is TrainSnapshotMessage => m.type === 'train-snapshot').at(-1);
+        if (!saved) throw new Error('no snapshot to resume from');
+        trainer.close();
+        trainer = make();
+        trainers.push(trainer);
+        inFlight = [];
+        trainer.fromPage({ type: 'train-resume', state: saved.state, workers });
+        for (let i = 0; i < size; i++) trainer.fromEvaluator(i, { type: 'eval-ready' });
+      } else if (fault.kind === 'crash') {
+        trainer.workerFailed(fault.worker, 'injected crash');
+      } else {
+        // Its batches never come back; the watchdog finds it.
+        inFlight = inFlight.filter((f) => f.worker !== fault.worker);
+        while (respawned.length === 0 && clock < 3_600_000) {
+          clock += 1000;
+          trainer.tick();
+        }
+      }
+      answered++;
+      continue;
+    }
     const [f] = inFlight.splice(Math.floor(random() * inFlight.length), 1);
     if (!f) break;
     batches[f.worker] = (batches[f.worker] ?? 0) + 1;
     const reply = evaluateBrains(evaluate, f.msg);
     if (reply.type === 'eval-results' && random() < 0.5) reply.results.reverse();
+    clock += 5;
     trainer.fromEvaluator(f.worker, reply);
+    answered++;
   }
   const errors = posts.filter((m) => m.type === 'train-error').map((m) => m.message);
   const snapshots = posts.filter((m): m is TrainSnapshotMessage => m.type === 'train-snapshot');
   const last = snapshots.at(-1);
-  if (errors.length || last?.phase !== 'done') throw new Error(`the run did not finish (${last?.phase}): ${errors.join('; ')}`);
+  const faults = fault && fault.kind !== 'reload' ? 1 : 0;
+  if (errors.length > faults || last?.phase !== 'done') throw new Error(`the run did not finish (${last?.phase}): ${errors.join('; ')}`);
+  if (faults && respawned.length !== 1) throw new Error(`expected one worker replaced, got ${JSON.stringify(respawned)}: ${errors.join('; ')}`);
   return { history: JSON.parse(last.history) as TrainStats[], champion: last.champion, snapshots, batches };
 }
 
@@ -114,6 +165,19 @@ describe('stage 2 training through the coordinator', () => {
     expect(page.history).toEqual(native.history);
     expect(Math.min(...page.history.map((h) => h.best))).toBe(native.best_fitness);
     expect(brainWeights(page.champion)).toEqual(brainWeights(readFileSync(out, 'utf8')));
+  });
+
+  it('finishes as without the fault when a worker dies or hangs mid-generation, or the page reloads', () => {
+    const clean = train(SMALL, 2, 4);
+    for (const fault of [
+      { kind: 'crash', worker: 1, after: 3 },
+      { kind: 'hang', worker: 0, after: 5 },
+      { kind: 'reload', after: 4 },
+    ] as const) {
+      const faulty = train(SMALL, 2, 4, evaluateBrain, fault);
+      expect(faulty.history, fault.kind).toEqual(clean.history);
+      expect(faulty.champion, fault.kind).toBe(clean.champion);
+    }
   });
 
   it('stops with one line when an evaluation fails', () => {

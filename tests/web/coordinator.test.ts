@@ -3,6 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import type { EvalItem, EvolveSettings } from '../../web/src/shared/protocol';
 import { type EvolutionLike, poolSize, resultsJson } from '../../web/src/worker/coordinator';
+import { HANG_FACTOR, MAX_REPLACEMENTS, MIN_HANG_MS } from '../../web/src/worker/pool';
 import { DEPTH, MAX_BATCH } from '../../web/src/worker/schedule';
 import { FakePool, rng } from './fake-pool';
 
@@ -235,21 +236,108 @@ describe('the coordinator', () => {
     expect([0, 1, 2.7, 99, Number.NaN].map(poolSize)).toEqual([1, 1, 2, 32, 1]);
   });
 
-  it('gives a failed worker’s work to the others and says so in one line', () => {
+  it('a worker that could not load leaves its share to the others, and says so in one line', () => {
     const { p, settings } = setup(12, 1, 0);
     p.page({ type: 'evolve-start', settings, workers: 2 });
-    p.readyAll();
-    const lost = p.inFlight.filter((f) => f.worker === 1).flatMap((f) => f.msg.items.map((i) => i.index));
-    p.inFlight = p.inFlight.filter((f) => f.worker === 0);
+    p.coordinator.fromEvaluator(0, { type: 'eval-ready' });
     p.coordinator.fromEvaluator(1, { type: 'eval-error', batch: null, message: 'could not load the simulation: 404' });
     expect(p.errors()).toEqual(['Evaluation worker 2 of 2 failed: could not load the simulation: 404; 1 left']);
     expect(p.coordinator.workers).toBe(1);
+    expect(p.respawned).toEqual([]); // it never worked: a new one would not load either
     p.drain(rng(5), fakeEvaluate);
     expect(p.last('evolve-snapshot')?.phase).toBe('done');
-    expect(p.sent.filter((f) => f.worker === 0).flatMap((f) => f.msg.items.map((i) => i.index))).toEqual(expect.arrayContaining(lost));
+    expect(p.sent.every((f) => f.worker === 0)).toBe(true);
     // A dead worker's later messages are ignored.
     p.coordinator.fromEvaluator(1, { type: 'eval-ready' });
     expect(p.coordinator.workers).toBe(1);
+  });
+
+  it('replaces a worker that dies mid-evaluation, redoes its work, and ends as a run without the fault', () => {
+    const clean = setup(12, 3, 2);
+    clean.p.page({ type: 'evolve-start', settings: clean.settings, workers: 2 });
+    clean.p.readyAll();
+    clean.p.drain(rng(5), fakeEvaluate);
+
+    const { p, made, settings } = setup(12, 3, 2);
+    p.page({ type: 'evolve-start', settings, workers: 2 });
+    p.readyAll();
+    p.answer(rng(1), fakeEvaluate);
+    const lost = p.inFlight.filter((f) => f.worker === 1).flatMap((f) => f.msg.items.map((i) => i.index));
+    expect(lost.length).toBeGreaterThan(0);
+    p.coordinator.workerFailed(1, 'injected crash'); // its error event
+    expect(p.respawned).toEqual([1]);
+    expect(p.errors()).toEqual(['Evaluation worker 2 of 2 failed: injected crash; a new one took its place and its work is redone']);
+    expect(p.coordinator.workers).toBe(2);
+    // The lost work is handed out again (to worker 0, with room, or the new worker 1 once ready).
+    p.coordinator.fromEvaluator(1, { type: 'eval-ready' });
+    const resent = p.inFlight.flatMap((f) => f.msg.items.map((i) => i.index));
+    expect(resent).toEqual(expect.arrayContaining(lost));
+    p.drain(rng(5), fakeEvaluate);
+    expect(p.last('evolve-snapshot')?.phase).toBe('done');
+    expect(p.last('evolve-snapshot')?.history).toBe(clean.p.last('evolve-snapshot')?.history);
+    // Every individual of every generation was told exactly once.
+    expect(made[0]?.history.length).toBe(3);
+  });
+
+  it('finds a hung worker by its overdue batch, replaces it and finishes the same', () => {
+    const clean = setup(12, 2, 2);
+    clean.p.page({ type: 'evolve-start', settings: clean.settings, workers: 2 });
+    clean.p.readyAll();
+    clean.p.drain(rng(5), fakeEvaluate);
+
+    const { p, settings } = setup(12, 2, 2);
+    p.page({ type: 'evolve-start', settings, workers: 2 });
+    p.readyAll();
+    const random = rng(2);
+    // Worker 1 hangs: its batches never come back. Worker 0 answers one batch per 10 ms.
+    const hung = p.inFlight.filter((f) => f.worker === 1);
+    p.inFlight = p.inFlight.filter((f) => f.worker !== 1);
+    for (let i = 0; i < 3; i++) {
+      p.clock += 10;
+      p.answer(random, fakeEvaluate);
+    }
+    p.drain(random, fakeEvaluate); // worker 0 does all it can; the generation waits for worker 1's batches
+    expect(p.last('evolve-snapshot')?.generation).toBe(0);
+    p.coordinator.tick();
+    expect(p.respawned).toEqual([]); // not yet: at least MIN_HANG_MS
+    p.clock += MIN_HANG_MS - 40;
+    p.coordinator.tick();
+    expect(p.respawned).toEqual([]);
+    p.clock += HANG_FACTOR * 10 * 20 * MAX_BATCH;
+    p.coordinator.tick();
+    expect(p.respawned).toEqual([1]);
+    expect(p.errors().at(-1)).toMatch(/^Evaluation worker 2 of 2 failed: it stopped answering \(hung\); a new one took its place/);
+    // A late answer of the hung worker's batch (it was replaced) is dropped.
+    const late = hung[0];
+    if (late) p.coordinator.fromEvaluator(1, { type: 'eval-results', batch: late.msg.batch, results: [{ index: late.msg.items[0]?.index ?? 0, evaluation: '{"fitness":1e9}' }] });
+    p.coordinator.fromEvaluator(1, { type: 'eval-ready' });
+    p.drain(random, fakeEvaluate);
+    expect(p.last('evolve-snapshot')?.phase).toBe('done');
+    expect(p.last('evolve-snapshot')?.history).toBe(clean.p.last('evolve-snapshot')?.history);
+  });
+
+  it('a slot replaced MAX_REPLACEMENTS times stays dead', () => {
+    const { p, settings } = setup(12, 1, 0);
+    p.page({ type: 'evolve-start', settings, workers: 2 });
+    p.readyAll();
+    for (let k = 0; k < MAX_REPLACEMENTS; k++) {
+      p.coordinator.workerFailed(1, 'crash');
+      p.coordinator.fromEvaluator(1, { type: 'eval-ready' });
+    }
+    expect(p.respawned).toEqual(Array.from({ length: MAX_REPLACEMENTS }, () => 1));
+    p.coordinator.workerFailed(1, 'crash');
+    expect(p.coordinator.workers).toBe(1);
+    expect(p.errors().at(-1)).toBe('Evaluation worker 2 of 2 failed: crash; 1 left');
+    p.drain(rng(3), fakeEvaluate);
+    expect(p.last('evolve-snapshot')?.phase).toBe('done');
+  });
+
+  it('passes a test’s fault to the worker named', () => {
+    const { p, settings } = setup(12, 1, 0);
+    p.page({ type: 'evolve-start', settings, workers: 2 });
+    p.page({ type: 'pool-fault', worker: 1, fault: 'hang' });
+    p.page({ type: 'pool-fault', worker: 7, fault: 'crash' }); // no such worker: ignored
+    expect(p.faults).toEqual([{ worker: 1, fault: 'hang' }]);
   });
 
   it('pauses the run when no worker is left', () => {
@@ -266,11 +354,12 @@ describe('the coordinator', () => {
     expect(p.last('evolve-snapshot')?.phase).toBe('done');
     // So does a new run after a failure.
     p.coordinator.workerFailed(0, 'gone');
+    expect(p.respawned).toEqual([0]); // it had worked: a new one takes its place
     p.page({ type: 'evolve-start', settings, workers: 1 });
-    expect(p.spawned).toEqual([1, 1, 1]);
+    expect(p.spawned).toEqual([1, 1]);
   });
 
-  it('pauses on a failed evaluation, and continuing retries it', () => {
+  it('redoes a failed evaluation once in a new worker, pauses when it fails again, and continuing retries it', () => {
     const { p, made, settings } = setup(6, 1, 0);
     p.page({ type: 'evolve-start', settings, workers: 1 });
     p.readyAll();
@@ -280,7 +369,13 @@ describe('the coordinator', () => {
       return fakeEvaluate(g, s, dt, c);
     };
     p.answer(rng(1), flaky);
-    expect(p.errors()).toEqual(['evaluation failed: genome: bad line 2; the run is paused']);
+    // The first failure may be the worker's (a wasm trap): a new worker redoes it.
+    expect(p.respawned).toEqual([0]);
+    expect(p.errors()).toEqual(['Evaluation worker 1 of 1 failed: evaluation failed (genome: bad line 2); a new one took its place and its work is redone']);
+    expect(p.last('evolve-snapshot')?.phase).toBe('running');
+    p.coordinator.fromEvaluator(0, { type: 'eval-ready' });
+    p.answer(rng(1), flaky);
+    expect(p.errors().at(-1)).toBe('evaluation failed: genome: bad line 2; the run is paused');
     expect(p.last('evolve-snapshot')?.phase).toBe('paused');
     p.drain(rng(1), fakeEvaluate); // the other batch in flight still counts
     const before = p.sent.length;

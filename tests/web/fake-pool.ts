@@ -2,7 +2,7 @@
 // batches it sends wait in a list, and the test answers them in an order drawn
 // from a seeded generator (so results arrive out of order, across workers, and
 // reversed within a batch), with the real evaluator logic over a given evaluate.
-import type { EvalBatchMessage, FromCoordinator, FromEvaluator, ToCoordinator } from '../../web/src/shared/protocol';
+import type { EvalBatchMessage, FromCoordinator, FromEvaluator, PoolFault, ToCoordinator } from '../../web/src/shared/protocol';
 import { Coordinator, type EvolutionLike } from '../../web/src/worker/coordinator';
 import { evaluateBatch, type EvaluateFn } from '../../web/src/worker/evaluator';
 
@@ -35,7 +35,13 @@ export class FakePool {
   readonly sent: InFlight[] = [];
   /** The pool sizes asked for, in order. */
   readonly spawned: number[] = [];
+  /** The workers replaced, in order. */
+  readonly respawned: number[] = [];
+  /** Faults sent to workers, in order. */
+  readonly faults: { worker: number; fault: PoolFault }[] = [];
   size = 0;
+  /** The watchdog's clock (ms), moved by the test. */
+  clock = 0;
 
   constructor(make: { create(settings: string): EvolutionLike; restore(state: string): EvolutionLike }) {
     this.coordinator = new Coordinator({
@@ -47,8 +53,17 @@ export class FakePool {
         this.size = count;
         this.inFlight = []; // the old pool's work is gone with it
       },
+      respawn: (worker) => {
+        this.respawned.push(worker);
+        this.inFlight = this.inFlight.filter((f) => f.worker !== worker); // the old worker's work is gone with it
+      },
+      now: () => this.clock,
       send: (worker, msg) => {
         if (worker < 0 || worker >= this.size) throw new Error(`sent to worker ${worker} of ${this.size}`);
+        if (msg.type === 'eval-fault') {
+          this.faults.push({ worker, fault: msg.fault });
+          return;
+        }
         const f = { worker, msg, posted: this.posts.length };
         this.inFlight.push(f);
         this.sent.push(f);

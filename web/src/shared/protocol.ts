@@ -251,6 +251,13 @@ export interface TrainStopMessage {
   type: 'train-stop';
 }
 
+/** Page → training coordinator: go on with a run from its saved `state` (`Training.state_json()`). */
+export interface TrainResumeMessage {
+  type: 'train-resume';
+  state: string;
+  workers: number;
+}
+
 /** Where a training run stands. */
 export type TrainPhase = 'running' | 'stopped' | 'done';
 
@@ -270,6 +277,8 @@ export interface TrainSnapshotMessage {
   workers: number;
   history: string;
   champion: string | null;
+  /** `Training.state_json()`: what a reload resumes from. */
+  state: string;
 }
 
 /** Training coordinator → page: evaluations came back. */
@@ -304,6 +313,25 @@ export interface EvalBrainsMessage {
   items: BrainItem[];
 }
 
+/** A fault a test injects into a pool worker: it dies, or hangs, on its next batch. */
+export type PoolFault = 'crash' | 'hang';
+
+/**
+ * Page → either coordinator (a test's hook): pool worker `worker` will fail on
+ * its next batch, as a real crash or hang would, so the recovery can be seen.
+ */
+export interface PoolFaultMessage {
+  type: 'pool-fault';
+  worker: number;
+  fault: PoolFault;
+}
+
+/** Coordinator → pool worker: fail (`fault`) on the next batch instead of answering it. */
+export interface EvalFaultMessage {
+  type: 'eval-fault';
+  fault: PoolFault;
+}
+
 export type Message =
   | LoadMessage
   | LoadRandomMessage
@@ -321,6 +349,7 @@ export type Message =
   | EvolveErrorMessage
   | TrainStartMessage
   | TrainStopMessage
+  | TrainResumeMessage
   | TrainSnapshotMessage
   | TrainProgressMessage
   | TrainErrorMessage
@@ -328,22 +357,24 @@ export type Message =
   | EvalBrainsMessage
   | EvalReadyMessage
   | EvalResultsMessage
-  | EvalErrorMessage;
+  | EvalErrorMessage
+  | PoolFaultMessage
+  | EvalFaultMessage;
 
 /** What the page sends the simulation worker. */
 export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'follow' | 'frame' }>;
 /** What the simulation worker sends. */
 export type FromWorker = Extract<Message, { type: 'loaded' | 'poses' | 'error' }>;
 /** What the page sends the coordinator. */
-export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' }>;
+export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' | 'pool-fault' }>;
 /** What the coordinator sends the page. */
 export type FromCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
 /** What the page sends the training coordinator. */
-export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' }>;
+export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' | 'train-resume' | 'pool-fault' }>;
 /** What the training coordinator sends the page. */
 export type FromTrainer = Extract<Message, { type: 'train-snapshot' | 'train-progress' | 'train-error' }>;
 /** What a coordinator sends a pool worker. */
-export type ToEvaluator = Extract<Message, { type: 'eval-batch' | 'eval-brains' }>;
+export type ToEvaluator = Extract<Message, { type: 'eval-batch' | 'eval-brains' | 'eval-fault' }>;
 /** What a pool worker sends the coordinator. */
 export type FromEvaluator = Extract<Message, { type: 'eval-ready' | 'eval-results' | 'eval-error' }>;
 
@@ -365,6 +396,7 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'follow':
     case 'train-start':
     case 'train-stop':
+    case 'train-resume':
     case 'train-snapshot':
     case 'train-progress':
     case 'train-error':
@@ -382,6 +414,8 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'eval-ready':
     case 'eval-results':
     case 'eval-error':
+    case 'pool-fault':
+    case 'eval-fault':
       return [];
     default:
       return assertNever(msg);

@@ -12,6 +12,7 @@ import {
   assertNever,
   errorText,
   type EvalBatchMessage,
+  type EvalFaultMessage,
   type EvalItem,
   type EvalResult,
   type EvolveErrorSource,
@@ -53,8 +54,12 @@ export interface CoordinatorDeps {
    * before. Each answers through `fromEvaluator`: `eval-ready` once it can work.
    */
   spawn(count: number): void;
+  /** Ends pool worker `worker` (crashed or hung) and starts a new one in its place, which answers `eval-ready`. */
+  respawn(worker: number): void;
+  /** The watchdog's clock in ms (tests pass their own; by default `performance.now`). */
+  now?: () => number;
   /** To pool worker `worker`. */
-  send(worker: number, msg: EvalBatchMessage): void;
+  send(worker: number, msg: EvalBatchMessage | EvalFaultMessage): void;
 }
 
 /** Pool sizes the coordinator accepts. */
@@ -89,12 +94,13 @@ export function resultsJson(results: readonly EvalResult[]): string {
 
 export class Coordinator {
   readonly #deps: CoordinatorDeps;
-  readonly #pool = new EvalPool();
+  readonly #pool: EvalPool;
   #runs = 0;
   #run: Run | null = null;
 
   constructor(deps: CoordinatorDeps) {
     this.#deps = deps;
+    this.#pool = new EvalPool(deps.now);
   }
 
   /** Workers of the pool that have not failed. */
@@ -120,6 +126,9 @@ export class Coordinator {
         return;
       case 'evolve-continue':
         this.#continue();
+        return;
+      case 'pool-fault':
+        if (this.#pool.alive(msg.worker)) this.#deps.send(msg.worker, { type: 'eval-fault', fault: msg.fault });
         return;
       default:
         assertNever(msg);
@@ -147,10 +156,20 @@ export class Coordinator {
     }
   }
 
-  /** Pool worker `worker` is gone (it could not load, or crashed): its work goes to the others. */
+  /**
+   * Pool worker `worker` is gone (it could not load, crashed or hung): its work
+   * waits again, and a new worker takes its place if it had been working.
+   */
   workerFailed(worker: number, message: string): void {
     if (!this.#pool.alive(worker)) return;
-    for (const batch of this.#pool.fail(worker)) this.#giveBack(batch);
+    const { held, replaced } = this.#pool.lose(worker);
+    for (const batch of held) this.#giveBack(batch);
+    if (replaced) {
+      this.#deps.respawn(worker);
+      this.#error('worker', `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; a new one took its place and its work is redone`);
+      this.#pump();
+      return;
+    }
     const left = this.workers;
     const run = this.#run;
     let text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
@@ -163,6 +182,11 @@ export class Coordinator {
     }
     this.#error('worker', text);
     this.#pump();
+  }
+
+  /** The watchdog (called about once a second): a worker whose batch is long overdue is hung. */
+  tick(): void {
+    for (const worker of this.#pool.overdue()) this.workerFailed(worker, 'it stopped answering (hung)');
   }
 
   /** Frees the run. */
@@ -265,6 +289,7 @@ export class Coordinator {
       this.#runs,
       () => run.evolution.generation(),
       (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, items }),
+      run.steps,
     );
   }
 
@@ -319,13 +344,24 @@ export class Coordinator {
     this.#pump();
   }
 
+  /**
+   * A batch failed in its worker. The first time, the worker is suspect (a
+   * wasm trap can leave its instance broken): it is replaced and the batch is
+   * redone elsewhere. A second failure of the same individuals is theirs: the
+   * run pauses and says why.
+   */
   #batchFailed(worker: number, id: number, message: string): void {
     const batch = this.#takeBatch(worker, id);
-    if (!batch) {
+    const schedule = this.#run?.schedule;
+    if (!batch || !schedule) {
       this.#pump();
       return;
     }
-    this.#run?.schedule?.giveBack(batch.indices);
+    schedule.giveBack(batch.indices);
+    if (schedule.firstFailure(batch.indices)) {
+      this.workerFailed(worker, `evaluation failed (${message})`);
+      return;
+    }
     this.#stop('evaluate', `evaluation failed: ${message}`);
   }
 

@@ -1,7 +1,7 @@
 // An evaluation worker of the pool: its own wasm instance, one evaluation after
 // another (stage 1's genomes or stage 2's brains), for the coordinator
 // (evolve.worker.ts or train.worker.ts) that made it.
-import { assertNever, errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
+import { assertNever, errorText, type FromEvaluator, type PoolFault, type ToEvaluator } from '../shared/protocol';
 import { evaluateBrain, evaluateJson, initWeb } from '../wasm';
 import { evaluateBatch, evaluateBrains } from './evaluator';
 
@@ -27,10 +27,36 @@ const ready = initWeb().then(
   },
 );
 
+/** A fault a test asked for (`eval-fault`), carried out on the next batch. */
+let fault: PoolFault | null = null;
+
+/** Fails as a real worker would: an uncaught error (its `error` event), or a loop that never answers. */
+function failNow(kind: PoolFault): void {
+  if (kind === 'crash') {
+    setTimeout(() => {
+      throw new Error('injected crash');
+    });
+    return;
+  }
+  for (;;) {
+    // hung: only terminate() ends this
+  }
+}
+
 scope.onmessage = (event) => {
   const msg = event.data;
+  if (msg.type === 'eval-fault') {
+    fault = msg.fault;
+    return;
+  }
   void ready.then((ok) => {
     if (!ok) return;
+    if (fault !== null) {
+      const kind = fault;
+      fault = null;
+      failNow(kind);
+      return;
+    }
     switch (msg.type) {
       case 'eval-batch':
         send(evaluateBatch(evaluateJson, msg));

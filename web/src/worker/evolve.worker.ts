@@ -22,6 +22,7 @@ const coordinator: Coordinator = new Coordinator({
   post: (msg) => scope.postMessage(msg),
   send: (worker, msg) => workers.send(worker, msg),
   spawn: (count) => workers.spawn(count),
+  respawn: (worker) => workers.respawn(worker),
 });
 
 // The Evolution lives in this worker's own wasm instance.

@@ -9,38 +9,59 @@ import { initWeb } from '../wasm';
 export interface PoolOwner {
   fromEvaluator(worker: number, msg: FromEvaluator): void;
   workerFailed(worker: number, message: string): void;
+  /** The watchdog, called every `WATCHDOG_MS` while a pool exists. */
+  tick(): void;
 }
 
+/** How often the pool's owner looks for hung workers. */
+export const WATCHDOG_MS = 1000;
+
 /**
- * `spawn` and `send` for a coordinator's deps: workers named `${prefix}${i + 1}`,
- * answering to `owner()`. A message from an ended pool's worker is dropped.
+ * `spawn`, `respawn` and `send` for a coordinator's deps: workers named
+ * `${prefix}${i + 1}`, answering to `owner()`. A message from an ended worker
+ * (of an ended pool, or one replaced) is dropped.
  */
 export function evalWorkers(prefix: string, owner: () => PoolOwner): {
   spawn(count: number): void;
+  respawn(worker: number): void;
   send(worker: number, msg: ToEvaluator): void;
 } {
   let pool: Worker[] = [];
-  /** Counts the pools made. */
-  let epoch = 0;
+  /** Counts the workers made: each answers only while it is the one in its slot. */
+  let made = 0;
+  let mine: number[] = [];
+  let watchdog: ReturnType<typeof setInterval> | null = null;
+
+  const start = (i: number): Worker => {
+    const id = ++made;
+    mine[i] = id;
+    const live = () => mine[i] === id;
+    const w = new Worker(new URL('./eval.worker.ts', import.meta.url), { type: 'module', name: `${prefix}${i + 1}` });
+    w.onmessage = (event: MessageEvent<FromEvaluator>) => {
+      if (live()) owner().fromEvaluator(i, event.data);
+    };
+    w.onerror = (event) => {
+      event.preventDefault();
+      if (live()) owner().workerFailed(i, event.message || 'it could not start');
+    };
+    w.onmessageerror = () => {
+      if (live()) owner().workerFailed(i, 'it sent a message that could not be read');
+    };
+    return w;
+  };
+
   return {
     send: (worker, msg) => pool[worker]?.postMessage(msg),
     spawn: (count) => {
       for (const w of pool) w.terminate();
-      const mine = ++epoch;
-      pool = Array.from({ length: count }, (_, i) => {
-        const w = new Worker(new URL('./eval.worker.ts', import.meta.url), { type: 'module', name: `${prefix}${i + 1}` });
-        w.onmessage = (event: MessageEvent<FromEvaluator>) => {
-          if (mine === epoch) owner().fromEvaluator(i, event.data);
-        };
-        w.onerror = (event) => {
-          event.preventDefault();
-          if (mine === epoch) owner().workerFailed(i, event.message || 'it could not start');
-        };
-        w.onmessageerror = () => {
-          if (mine === epoch) owner().workerFailed(i, 'it sent a message that could not be read');
-        };
-        return w;
-      });
+      mine = [];
+      pool = Array.from({ length: count }, (_, i) => start(i));
+      watchdog ??= setInterval(() => owner().tick(), WATCHDOG_MS);
+    },
+    respawn: (worker) => {
+      if (worker < 0 || worker >= pool.length) return;
+      pool[worker]?.terminate();
+      pool[worker] = start(worker);
     },
   };
 }

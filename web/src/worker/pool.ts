@@ -1,16 +1,41 @@
 // The pool of evaluation workers that both coordinators drive (stage 1's
-// coordinator.ts and stage 2's trainer.ts): which workers are ready or dead,
-// which batches each holds, handing a generation's schedule out to them
-// (`schedule.ts`), and telling a batch's results back. What a batch message
-// holds and what telling means is the caller's.
+// coordinator.ts and stage 2's trainer.ts): which workers are ready, replaced or
+// dead, which batches each holds, handing a generation's schedule out to them
+// (`schedule.ts`), telling a batch's results back, and a watchdog that finds a
+// worker that hangs. What a batch message holds and what telling means is the
+// caller's.
+//
+// Nothing is lost when a worker fails: its batches wait again and go to the
+// next worker with room, and a worker that had been working is replaced by a
+// new one in its place. Because every result is a function of its individual
+// alone, redone work gives the very result the lost worker would have.
 import type { EvalResult } from '../shared/protocol';
 import { DEPTH, type GenerationSchedule, batchSize } from './schedule';
+
+/**
+ * A worker is taken as hung when its current batch has been out this many
+ * times longer than the slowest batch seen so far (per individual and step)
+ * would take, and at least `MIN_HANG_MS`. A false alarm costs only the redone
+ * work; results do not change.
+ */
+export const HANG_FACTOR = 20;
+/** Never sooner than this (ms): a loaded machine must not look hung. */
+export const MIN_HANG_MS = 5_000;
+/** Before any batch came back, a batch may take this long (ms). */
+export const FIRST_HANG_MS = 60_000;
+/** A worker slot is replaced at most this many times; then it stays dead. */
+export const MAX_REPLACEMENTS = 3;
 
 interface PoolWorker {
   ready: boolean;
   dead: boolean;
-  /** Batches out with this worker (of any run). */
+  /** It has been ready once: it can load, so a new one in its place can too. */
+  worked: boolean;
+  replacements: number;
+  /** Batches out with this worker (of any run), oldest first. */
   batches: Set<number>;
+  /** When it began its oldest batch out (it works through them in order). */
+  busySince: number;
 }
 
 /** A batch out with a worker: of which run and generation, and which indices. */
@@ -19,12 +44,30 @@ export interface Batch {
   run: number;
   generation: number;
   indices: number[];
+  /** Individuals × steps: what the watchdog expects the time to scale with. */
+  work: number;
+}
+
+/** What `lose` did with a failed worker. */
+export interface Lost {
+  /** Its batches, no longer out. */
+  held: Batch[];
+  /** A new worker takes its place (spawn one in slot `worker`); else it is dead. */
+  replaced: boolean;
 }
 
 export class EvalPool {
   #pool: PoolWorker[] = [];
   #batches = new Map<number, Batch>();
   #nextBatch = 1;
+  readonly #now: () => number;
+  /** The slowest batch seen, in ms per unit of work (0: none seen yet). */
+  #slowest = 0;
+
+  /** `now`: a monotonic clock in ms (tests pass their own). */
+  constructor(now: () => number = () => performance.now()) {
+    this.#now = now;
+  }
 
   /** Workers made for the pool, failed or not. */
   get size(): number {
@@ -45,7 +88,9 @@ export class EvalPool {
   /** Worker `worker` can work. */
   setReady(worker: number): void {
     const w = this.#pool[worker];
-    if (w) w.ready = true;
+    if (!w || w.dead) return;
+    w.ready = true;
+    w.worked = true;
   }
 
   /** Makes a pool of `count` workers through `spawn`, unless there is one of that many, all alive. */
@@ -53,16 +98,25 @@ export class EvalPool {
     if (this.#pool.length === count && this.workers === count) return;
     // A new pool: batches out with the old one will never come back.
     this.#batches.clear();
-    this.#pool = Array.from({ length: count }, () => ({ ready: false, dead: false, batches: new Set<number>() }));
+    this.#pool = Array.from({ length: count }, () => ({
+      ready: false,
+      dead: false,
+      worked: false,
+      replacements: 0,
+      batches: new Set<number>(),
+      busySince: 0,
+    }));
     spawn(count);
   }
 
-  /** Marks worker `worker` failed; returns the batches it held (no longer out). */
-  fail(worker: number): Batch[] {
+  /**
+   * Worker `worker` failed (it crashed, hung or could not load). Its batches
+   * are no longer out. It is replaced when it had been working and has not
+   * been replaced `MAX_REPLACEMENTS` times; otherwise it is dead.
+   */
+  lose(worker: number): Lost {
     const w = this.#pool[worker];
-    if (!w || w.dead) return [];
-    w.dead = true;
-    w.ready = false;
+    if (!w || w.dead) return { held: [], replaced: false };
     const held: Batch[] = [];
     for (const id of w.batches) {
       const batch = this.#batches.get(id);
@@ -71,7 +125,30 @@ export class EvalPool {
       held.push(batch);
     }
     w.batches.clear();
-    return held;
+    w.ready = false;
+    const replaced = w.worked && w.replacements < MAX_REPLACEMENTS;
+    if (replaced) w.replacements++;
+    else w.dead = true;
+    return { held, replaced };
+  }
+
+  /** Workers whose oldest batch has been out so long that they must be hung. */
+  overdue(): number[] {
+    const now = this.#now();
+    const hung: number[] = [];
+    this.#pool.forEach((w, k) => {
+      if (w.dead || w.batches.size === 0) return;
+      const [first] = w.batches;
+      const batch = first === undefined ? undefined : this.#batches.get(first);
+      if (batch && now - w.busySince > this.deadline(batch.work)) hung.push(k);
+    });
+    return hung;
+  }
+
+  /** How long (ms) a batch of `work` may take before its worker is taken as hung. */
+  deadline(work: number): number {
+    if (this.#slowest === 0) return FIRST_HANG_MS;
+    return Math.max(MIN_HANG_MS, HANG_FACTOR * this.#slowest * Math.max(1, work));
   }
 
   /**
@@ -83,6 +160,8 @@ export class EvalPool {
     run: number,
     generation: () => number,
     send: (worker: number, batch: number, taken: T[]) => void,
+    /** Steps per individual (the watchdog's measure of work). */
+    steps = 1,
   ): void {
     const ready = this.#pool.filter((w) => w.ready && !w.dead).length;
     if (ready === 0) return;
@@ -92,7 +171,8 @@ export class EvalPool {
       while (w.batches.size < DEPTH && schedule.waiting > 0) {
         const taken = schedule.take(batchSize(schedule.waiting, ready));
         const id = this.#nextBatch++;
-        this.#batches.set(id, { worker: k, run, generation: generation(), indices: taken.map((i) => i.index) });
+        this.#batches.set(id, { worker: k, run, generation: generation(), indices: taken.map((i) => i.index), work: taken.length * Math.max(1, steps) });
+        if (w.batches.size === 0) w.busySince = this.#now();
         w.batches.add(id);
         send(k, id, taken);
       }
@@ -104,7 +184,14 @@ export class EvalPool {
     const batch = this.#batches.get(id);
     if (!batch || batch.worker !== worker) return null;
     this.#batches.delete(id);
-    this.#pool[worker]?.batches.delete(id);
+    const w = this.#pool[worker];
+    if (w) {
+      const now = this.#now();
+      // It worked on this batch since `busySince` (the batches before it are back).
+      this.#slowest = Math.max(this.#slowest, (now - w.busySince) / Math.max(1, batch.work));
+      w.batches.delete(id);
+      w.busySince = now;
+    }
     return batch;
   }
 }

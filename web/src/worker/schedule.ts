@@ -26,6 +26,8 @@ export class GenerationSchedule<T extends { index: number } = EvalItem> {
   #waiting: T[];
   readonly #out = new Map<number, T>();
   readonly #done = new Set<number>();
+  /** Individuals whose evaluation failed once (a second failure is the individual's, not the worker's). */
+  readonly #failed = new Set<number>();
 
   constructor(items: readonly T[]) {
     const seen = new Set<number>();
@@ -81,6 +83,16 @@ export class GenerationSchedule<T extends { index: number } = EvalItem> {
       accepted.push(i);
     }
     return accepted;
+  }
+
+  /**
+   * Records that evaluating `indices` failed; true when none of them had
+   * failed before (so the fault may be the worker's, and they are retried).
+   */
+  firstFailure(indices: readonly number[]): boolean {
+    const first = indices.every((i) => !this.#failed.has(i));
+    for (const i of indices) this.#failed.add(i);
+    return first;
   }
 
   /** Puts individuals that are out back at the front of the queue (a worker failed). */

@@ -17,9 +17,11 @@ const workers = evalWorkers('train-eval-', () => trainer);
 
 const trainer: Trainer = new Trainer({
   create: (settings, genome, path) => Training.create(settings, genome, path),
+  restore: (state) => Training.restore(state),
   post: (msg) => scope.postMessage(msg),
   send: (worker, msg) => workers.send(worker, msg),
   spawn: (count) => workers.spawn(count),
+  respawn: (worker) => workers.respawn(worker),
 });
 
 serveWhenLoaded(

@@ -11,6 +11,7 @@ import {
   assertNever,
   errorText,
   type EvalBrainsMessage,
+  type EvalFaultMessage,
   type EvalResult,
   type FromEvaluator,
   type FromTrainer,
@@ -32,18 +33,25 @@ export interface TrainingLike {
   isDone(): boolean;
   historyJson(): string;
   championGenomeJson(): string | null;
+  stateJson(): string;
   free(): void;
 }
 
 export interface TrainerDeps {
   /** A new run; throws an Error with a one-line message (bad settings, genome or path). */
   create(settingsJson: string, genome: string, path: string): TrainingLike;
+  /** A run from a saved state; throws an Error with a one-line message. */
+  restore(stateJson: string): TrainingLike;
   /** To the page. */
   post(msg: FromTrainer): void;
   /** Makes a pool of `count` workers (0 to count - 1), ending any pool before; each answers `eval-ready` once it can work. */
   spawn(count: number): void;
+  /** Ends pool worker `worker` (crashed or hung) and starts a new one in its place, which answers `eval-ready`. */
+  respawn(worker: number): void;
+  /** The watchdog's clock in ms (tests pass their own; by default `performance.now`). */
+  now?: () => number;
   /** To pool worker `worker`. */
-  send(worker: number, msg: EvalBrainsMessage): void;
+  send(worker: number, msg: EvalBrainsMessage | EvalFaultMessage): void;
 }
 
 interface Run {
@@ -51,6 +59,8 @@ interface Run {
   phase: TrainPhase;
   schedule: GenerationSchedule<{ index: number }> | null;
   context: string;
+  /** Steps per evaluation in this generation's context. */
+  steps: number;
 }
 
 /** `[{"index": i, "report": <the report JSON as the worker sent it>}]`, floats untouched. */
@@ -60,12 +70,13 @@ export function reportsJson(results: readonly EvalResult[]): string {
 
 export class Trainer {
   readonly #deps: TrainerDeps;
-  readonly #pool = new EvalPool();
+  readonly #pool: EvalPool;
   #runs = 0;
   #run: Run | null = null;
 
   constructor(deps: TrainerDeps) {
     this.#deps = deps;
+    this.#pool = new EvalPool(deps.now);
   }
 
   get workers(): number {
@@ -79,7 +90,13 @@ export class Trainer {
   fromPage(msg: ToTrainer): void {
     switch (msg.type) {
       case 'train-start':
-        this.#start(JSON.stringify(msg.settings), msg.genome, msg.path, msg.workers);
+        this.#start(msg.workers, () => this.#deps.create(JSON.stringify(msg.settings), msg.genome, msg.path), 'Could not start training');
+        return;
+      case 'train-resume':
+        this.#start(msg.workers, () => this.#deps.restore(msg.state), 'Could not resume the saved training');
+        return;
+      case 'pool-fault':
+        if (this.#pool.alive(msg.worker)) this.#deps.send(msg.worker, { type: 'eval-fault', fault: msg.fault });
         return;
       case 'train-stop': {
         const run = this.#run;
@@ -112,9 +129,17 @@ export class Trainer {
     }
   }
 
+  /** Pool worker `worker` is gone: its work waits again, and a new worker takes its place if it had been working. */
   workerFailed(worker: number, message: string): void {
     if (!this.#pool.alive(worker)) return;
-    for (const batch of this.#pool.fail(worker)) this.#giveBack(batch);
+    const { held, replaced } = this.#pool.lose(worker);
+    for (const batch of held) this.#giveBack(batch);
+    if (replaced) {
+      this.#deps.respawn(worker);
+      this.#error(`Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; a new one took its place and its work is redone`);
+      this.#pump();
+      return;
+    }
     const left = this.workers;
     const text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
     if (left === 0) {
@@ -125,26 +150,41 @@ export class Trainer {
     this.#pump();
   }
 
+  /** The watchdog (called about once a second): a worker whose batch is long overdue is hung. */
+  tick(): void {
+    for (const worker of this.#pool.overdue()) this.workerFailed(worker, 'it stopped answering (hung)');
+  }
+
   close(): void {
     this.#run?.training.free();
     this.#run = null;
   }
 
-  #start(settings: string, genome: string, path: string, workers: number): void {
+  #start(workers: number, make: () => TrainingLike, failure: string): void {
     let training: TrainingLike;
     try {
-      training = this.#deps.create(settings, genome, path);
+      training = make();
     } catch (e) {
-      this.#error(`Could not start training: ${errorText(e)}`);
+      this.#error(`${failure}: ${errorText(e)}`);
       return;
     }
     this.close();
     this.#runs++;
-    this.#run = { training, phase: 'running', schedule: null, context: '' };
+    this.#run = { training, phase: training.isDone() ? 'done' : 'running', schedule: null, context: '', steps: 1 };
     this.#pool.ensure(poolSize(workers), (n) => this.#deps.spawn(n));
     if (!this.#nextGeneration()) return;
     this.#snapshot();
     this.#pump();
+  }
+
+  /** Steps a brain is evaluated for (the watchdog's measure of work); 1 when the context cannot say. */
+  #steps(context: string): number {
+    try {
+      const steps = (JSON.parse(context) as { settings?: { steps?: unknown } }).settings?.steps;
+      return typeof steps === 'number' && steps > 0 ? steps : 1;
+    } catch {
+      return 1;
+    }
   }
 
   /** Sets up the current generation (one with nothing to evaluate is told at once); false if it failed. */
@@ -160,6 +200,7 @@ export class Trainer {
         }
         run.schedule = new GenerationSchedule(run.training.ask().map((index) => ({ index })));
         run.context = run.training.contextJson();
+        run.steps = this.#steps(run.context);
         if (run.schedule.total > 0) return true;
         run.training.tellJson('[]');
       }
@@ -181,6 +222,7 @@ export class Trainer {
         const items = taken.map(({ index }) => ({ index, weights: run.training.weights(index) }));
         this.#deps.send(k, { type: 'eval-brains', batch: id, context: run.context, items });
       },
+      run.steps,
     );
   }
 
@@ -225,13 +267,19 @@ export class Trainer {
     this.#pump();
   }
 
+  /** As the stage-1 coordinator's: a first failure replaces the worker and redoes the batch, a second stops. */
   #batchFailed(worker: number, id: number, message: string): void {
     const batch = this.#takeBatch(worker, id);
-    if (!batch) {
+    const schedule = this.#run?.schedule;
+    if (!batch || !schedule) {
       this.#pump();
       return;
     }
-    this.#run?.schedule?.giveBack(batch.indices);
+    schedule.giveBack(batch.indices);
+    if (schedule.firstFailure(batch.indices)) {
+      this.workerFailed(worker, `evaluation failed (${message})`);
+      return;
+    }
     this.#stop(`evaluation failed: ${message}`);
   }
 
@@ -275,6 +323,7 @@ export class Trainer {
       workers: this.workers,
       history: t.historyJson(),
       champion: t.championGenomeJson(),
+      state: t.stateJson(),
     });
   }
 }
