@@ -40,12 +40,14 @@ pub struct DragCoefficients {
 impl DragCoefficients {
     pub fn new(radius: f32, length: f32, density: f32, form: DragForm) -> Self {
         let (r, l, rho) = (radius, length, density);
-        let cyl_xy = rho * r * l.powi(4) / 16.0;
-        let cyl_z = rho * (l + 2.0 * r) * r.powi(4) / 2.0;
+        // Powers as explicit products: `powi` leaves the order of its
+        // multiplications to the compiler, and so to the target (determinism).
+        let cyl_xy = rho * r * ((l * l) * (l * l)) / 16.0;
+        let cyl_z = rho * (l + 2.0 * r) * ((r * r) * (r * r)) / 2.0;
         let lx = 4.0 * r / (3.0 * PI) + l / 2.0;
         let lz = 4.0 * r / (3.0 * PI);
         let (hx, hz) = match form {
-            DragForm::Consistent => (lx.powi(3), lz.powi(3)),
+            DragForm::Consistent => ((lx * lx) * lx, (lz * lz) * lz),
             DragForm::Printed => (lx * lx, lz * lz),
         };
         let hemi = rho * PI * r * r;

@@ -15,6 +15,7 @@ import {
   type EvalFaultMessage,
   type EvalItem,
   type EvalResult,
+  type DragForm,
   type EvolveErrorSource,
   type EvolvePhase,
   type EvolveSnapshotMessage,
@@ -58,6 +59,8 @@ export interface CoordinatorDeps {
   respawn(worker: number): void;
   /** The watchdog's clock in ms (tests pass their own; by default `performance.now`). */
   now?: () => number;
+  /** Bytes of the coordinator's own wasm memory (reported in snapshots). */
+  memory?: () => number;
   /** To pool worker `worker`. */
   send(worker: number, msg: EvalBatchMessage | EvalFaultMessage): void;
 }
@@ -69,6 +72,8 @@ interface Run {
   evolution: EvolutionLike;
   steps: number;
   dt: number;
+  /** The run's `drag_form` when it is not the default ('consistent'). */
+  drag?: DragForm;
   phase: EvolvePhase;
   schedule: GenerationSchedule | null;
   cull: number | null;
@@ -80,11 +85,11 @@ export function poolSize(requested: number): number {
   return Math.max(1, Math.min(MAX_WORKERS, Math.floor(requested)));
 }
 
-/** `steps` and `dt` of a settings JSON (`Evolution.settings_json()`). */
-function evalSettings(settingsJson: string): { steps: number; dt: number } {
-  const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown };
+/** `steps`, `dt` and a `drag_form` other than the default of a settings JSON (`Evolution.settings_json()`). */
+function evalSettings(settingsJson: string): { steps: number; dt: number; drag?: DragForm } {
+  const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown; drag_form?: unknown };
   if (typeof s.steps !== 'number' || typeof s.dt !== 'number') throw new Error('settings: no steps or dt');
-  return { steps: s.steps, dt: s.dt };
+  return { steps: s.steps, dt: s.dt, ...(s.drag_form === 'printed' ? { drag: 'printed' as const } : {}) };
 }
 
 /** `[{"index": i, "evaluation": <the evaluation JSON as the worker sent it>}]`, floats untouched. */
@@ -145,6 +150,7 @@ export class Coordinator {
         this.#pump();
         return;
       case 'eval-results':
+        this.#pool.noteMemory(worker, msg.memory);
         this.#results(worker, msg.batch, msg.results);
         return;
       case 'eval-error':
@@ -197,7 +203,7 @@ export class Coordinator {
 
   #begin(during: EvolveErrorSource, workers: number, make: () => EvolutionLike): void {
     let evolution: EvolutionLike;
-    let settings: { steps: number; dt: number };
+    let settings: ReturnType<typeof evalSettings>;
     try {
       evolution = make();
     } catch (e) {
@@ -288,7 +294,7 @@ export class Coordinator {
       run.schedule,
       this.#runs,
       () => run.evolution.generation(),
-      (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, items }),
+      (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, ...(run.drag ? { drag: run.drag } : {}), items }),
       run.steps,
     );
   }
@@ -410,6 +416,7 @@ export class Coordinator {
       history: e.historyJson(),
       champion: e.championGenomeJson(),
       championEvaluation: e.championEvaluationJson(),
+      memory: { coordinator: this.#deps.memory?.() ?? 0, workers: this.#pool.memory() },
     };
     this.#deps.post(msg);
   }

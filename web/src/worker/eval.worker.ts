@@ -2,7 +2,7 @@
 // another (stage 1's genomes or stage 2's brains), for the coordinator
 // (evolve.worker.ts or train.worker.ts) that made it.
 import { assertNever, errorText, type FromEvaluator, type PoolFault, type ToEvaluator } from '../shared/protocol';
-import { evaluateBrain, evaluateJson, initWeb } from '../wasm';
+import { evaluateBrain, evaluateJson, initWeb, wasmMemoryBytes } from '../wasm';
 import { evaluateBatch, evaluateBrains } from './evaluator';
 
 /** The part of the dedicated worker scope this file uses (checked under the DOM lib). */
@@ -26,6 +26,11 @@ const ready = initWeb().then(
     return false;
   },
 );
+
+/** Results carry this worker's wasm memory size. */
+function withMemory(msg: FromEvaluator): FromEvaluator {
+  return msg.type === 'eval-results' ? { ...msg, memory: wasmMemoryBytes() } : msg;
+}
 
 /** A fault a test asked for (`eval-fault`), carried out on the next batch. */
 let fault: PoolFault | null = null;
@@ -59,10 +64,10 @@ scope.onmessage = (event) => {
     }
     switch (msg.type) {
       case 'eval-batch':
-        send(evaluateBatch(evaluateJson, msg));
+        send(withMemory(evaluateBatch(evaluateJson, msg)));
         return;
       case 'eval-brains':
-        send(evaluateBrains(evaluateBrain, msg));
+        send(withMemory(evaluateBrains(evaluateBrain, msg)));
         return;
       default:
         assertNever(msg);

@@ -3,7 +3,7 @@
 // coordinator.ts; this file wires it to the worker scope and to real workers
 // (host.ts).
 import type { FromCoordinator, ToCoordinator } from '../shared/protocol';
-import { Evolution } from '../wasm';
+import { Evolution, wasmMemoryBytes } from '../wasm';
 import { Coordinator } from './coordinator';
 import { evalWorkers, serveWhenLoaded } from './host';
 
@@ -23,6 +23,7 @@ const coordinator: Coordinator = new Coordinator({
   send: (worker, msg) => workers.send(worker, msg),
   spawn: (count) => workers.spawn(count),
   respawn: (worker) => workers.respawn(worker),
+  memory: wasmMemoryBytes,
 });
 
 // The Evolution lives in this worker's own wasm instance.

@@ -63,6 +63,8 @@ export class EvalPool {
   readonly #now: () => number;
   /** The slowest batch seen, in ms per unit of work (0: none seen yet). */
   #slowest = 0;
+  /** Wasm memory bytes each worker last reported. */
+  #memory: number[] = [];
 
   /** `now`: a monotonic clock in ms (tests pass their own). */
   constructor(now: () => number = () => performance.now()) {
@@ -98,6 +100,7 @@ export class EvalPool {
     if (this.#pool.length === count && this.workers === count) return;
     // A new pool: batches out with the old one will never come back.
     this.#batches.clear();
+    this.#memory = [];
     this.#pool = Array.from({ length: count }, () => ({
       ready: false,
       dead: false,
@@ -130,6 +133,16 @@ export class EvalPool {
     if (replaced) w.replacements++;
     else w.dead = true;
     return { held, replaced };
+  }
+
+  /** Worker `worker` reports `bytes` of wasm memory. */
+  noteMemory(worker: number, bytes: number | undefined): void {
+    if (typeof bytes === 'number' && Number.isFinite(bytes) && worker >= 0 && worker < this.#pool.length) this.#memory[worker] = bytes;
+  }
+
+  /** Wasm memory bytes per worker slot (0 for one that has not answered). */
+  memory(): number[] {
+    return this.#pool.map((_, k) => this.#memory[k] ?? 0);
   }
 
   /** Workers whose oldest batch has been out so long that they must be hung. */

@@ -2,7 +2,7 @@
 // evaluation workers (eval.worker.ts). The logic is in trainer.ts; this file
 // wires it to the worker scope and to real workers (host.ts).
 import type { FromTrainer, ToTrainer } from '../shared/protocol';
-import { Training } from '../wasm';
+import { Training, wasmMemoryBytes } from '../wasm';
 import { evalWorkers, serveWhenLoaded } from './host';
 import { Trainer } from './trainer';
 
@@ -22,6 +22,7 @@ const trainer: Trainer = new Trainer({
   send: (worker, msg) => workers.send(worker, msg),
   spawn: (count) => workers.spawn(count),
   respawn: (worker) => workers.respawn(worker),
+  memory: wasmMemoryBytes,
 });
 
 serveWhenLoaded(

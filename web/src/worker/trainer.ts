@@ -50,6 +50,8 @@ export interface TrainerDeps {
   respawn(worker: number): void;
   /** The watchdog's clock in ms (tests pass their own; by default `performance.now`). */
   now?: () => number;
+  /** Bytes of the coordinator's own wasm memory (reported in snapshots). */
+  memory?: () => number;
   /** To pool worker `worker`. */
   send(worker: number, msg: EvalBrainsMessage | EvalFaultMessage): void;
 }
@@ -118,6 +120,7 @@ export class Trainer {
         this.#pump();
         return;
       case 'eval-results':
+        this.#pool.noteMemory(worker, msg.memory);
         this.#results(worker, msg.batch, msg.results);
         return;
       case 'eval-error':
@@ -324,6 +327,7 @@ export class Trainer {
       history: t.historyJson(),
       champion: t.championGenomeJson(),
       state: t.stateJson(),
+      memory: { coordinator: this.#deps.memory?.() ?? 0, workers: this.#pool.memory() },
     });
   }
 }

@@ -1,0 +1,159 @@
+// Nothing lost, in the built page (dist/) in headless Chromium with real
+// workers: an evaluation worker that crashes, and one that hangs, mid-run are
+// replaced and their work redone, and the run ends exactly as the native CLI's;
+// a training interrupted by a reload, and one whose tab crashed between
+// generations, resumes from the last finished generation to the native result.
+// Run after `vite build` and `cargo build --release`: node --test tests/browser/
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { after, before, describe, it } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { launch } from './chromium.mjs';
+import { serve } from './server.mjs';
+
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
+const DIST = join(ROOT, 'dist');
+const NATIVE =
+  process.env.EVOSWIM_NATIVE ??
+  (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
+const EVOLVE = { seed: 4, population: 12, generations: 30, steps: 100 };
+const TRAIN = { seed: 3, population: 8, generations: 25, steps: 150 };
+
+function native(args) {
+  assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);
+  return JSON.parse(execFileSync(NATIVE, [...args, '--quiet'], { cwd: ROOT, encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] }));
+}
+
+describe('nothing lost: worker faults and reloads in Chromium', () => {
+  let server;
+  let browser;
+  let page;
+  let dir;
+  const problems = [];
+
+  before(async () => {
+    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
+    dir = mkdtempSync(join(tmpdir(), 'evoswim-recovery-'));
+    server = await serve(DIST);
+    browser = await launch();
+    page = browser.page;
+    watch(page);
+    await page.goto(`${server.url}?workers=2`, { waitUntil: 'load' });
+  });
+
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+    if (dir) rmSync(dir, { recursive: true, force: true });
+  });
+
+  function watch(p) {
+    p.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
+  }
+
+  async function waitFor(what, fn, arg, timeout = 120_000) {
+    try {
+      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
+    } catch (e) {
+      const state = await page.evaluate(() => ({ evolution: window.__evoswim.evolution(), training: window.__evoswim.training() })).catch(() => '?');
+      const error = await page.getByTestId('error').textContent().catch(() => '?');
+      throw new Error(`${what}: ${e.message}\nstate: ${JSON.stringify(state)}\nerror element: ${JSON.stringify(error)}\nproblems:\n  ${problems.join('\n  ')}`);
+    }
+  }
+
+  async function fill(prefix, settings) {
+    for (const [k, v] of Object.entries(settings)) await page.getByTestId(`${prefix}-${k}`).fill(String(v));
+  }
+
+  it('stage 1: a crashed and a hung worker are replaced, and the run equals the native one', async () => {
+    await waitFor('the page is ready', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+    await fill('evolve', EVOLVE);
+    await page.getByTestId('evolve-start').click();
+    await waitFor('generation 1', () => window.__evoswim.evolution().generation >= 1);
+    // Both workers fail on their next batch: one dies, one never answers.
+    await page.evaluate(() => {
+      window.__evoswim.fault('evolve', 0, 'crash');
+      window.__evoswim.fault('evolve', 1, 'hang');
+    });
+    await waitFor('a replaced worker is reported', () => /took its place/.test(document.querySelector('[data-testid="error"]').textContent));
+    await waitFor('the run ends', () => window.__evoswim.evolution().phase === 'done');
+    const view = await page.evaluate(() => window.__evoswim.evolution());
+    const error = await page.getByTestId('error').textContent();
+    assert.match(error, /failed: (injected crash|it stopped answering \(hung\))[^;]*; a new one took its place and its work is redone/);
+    assert.equal(view.workers, 2, 'both workers are back');
+    const out = join(dir, 'evolved.json');
+    const args = ['evolve', '--seed', EVOLVE.seed, '--population', EVOLVE.population, '--generations', EVOLVE.generations, '--steps', EVOLVE.steps];
+    const n = native([...args.map(String), '--threads', '2', '--out', out]);
+    assert.deepEqual(
+      view.history.map((h) => [h.generation, h.best, h.mean]),
+      n.history.map((h) => [h.generation, h.best, h.mean]),
+    );
+    assert.equal(view.best, n.best_fitness);
+  });
+
+  /** Training as the native CLI does it: the page's default creature on the s-curve. */
+  function nativeTraining() {
+    const out = join(dir, 'trained.json');
+    const args = ['train', '--creature', 'public/creatures/swimmer-seed2.json', '--path', 'public/paths/s-curve.json'];
+    for (const [k, v] of Object.entries(TRAIN)) args.push(`--${k}`, String(v));
+    const result = native([...args, '--threads', '2', '--out', out]);
+    return { result, genome: JSON.parse(readFileSync(out, 'utf8')) };
+  }
+
+  async function startTraining() {
+    await waitFor('the path is loaded', () => window.__evoswim.path().length >= 2);
+    await page.getByTestId('path-preset').selectOption('s-curve');
+    await page.getByTestId('follow-creature').selectOption('creatures/swimmer-seed2.json');
+    await fill('train', TRAIN);
+    await page.getByTestId('train-start').click();
+    await waitFor('training generation 1 is saved', () => {
+      const t = window.__evoswim.training();
+      return t.phase === 'running' && t.stored !== null && t.stored >= 1;
+    });
+  }
+
+  async function resumeTraining(expected) {
+    await waitFor('the saved training is offered', () => {
+      const el = document.querySelector('[data-testid="train-saved"]');
+      return el && !el.hidden && window.__evoswim.training().saved !== null;
+    });
+    const offered = await page.evaluate(() => window.__evoswim.training().saved);
+    assert.equal(offered.done, false);
+    assert.ok(offered.generation >= 1, `saved at generation ${offered.generation}`);
+    await page.getByTestId('train-resume').click();
+    await waitFor('the resumed training ends', () => window.__evoswim.training().phase === 'done');
+    const view = await page.evaluate(() => window.__evoswim.training());
+    assert.deepEqual(view.history, expected.result.history, 'the same generations as an uninterrupted native run');
+    assert.equal(view.best, expected.result.best_fitness);
+    // The editor shows the path the training was on, and the champion is on offer to follow.
+    const points = await page.evaluate(() => window.__evoswim.path());
+    assert.deepEqual(points, JSON.parse(readFileSync(join(ROOT, 'public/paths/s-curve.json'), 'utf8')).points);
+  }
+
+  it('stage 2: a reload mid-training resumes from the last finished generation to the native result', async () => {
+    const expected = nativeTraining();
+    await startTraining();
+    await page.reload({ waitUntil: 'load' });
+    await resumeTraining(expected);
+  });
+
+  it('stage 2: the saved state survives a crash of the tab between generations', async () => {
+    const expected = nativeTraining();
+    await page.getByTestId('train-discard').click().catch(() => {});
+    await startTraining();
+    // The renderer dies (as a tab that crashes); a new tab of the same browser profile opens the page.
+    const cdp = await browser.context.newCDPSession(page);
+    const crashed = new Promise((resolve) => page.once('crash', resolve));
+    void cdp.send('Page.crash').catch(() => {}); // never answers: the renderer is gone
+    await Promise.race([crashed, new Promise((resolve) => setTimeout(resolve, 5000))]);
+    const old = page;
+    page = await browser.context.newPage();
+    await old.close().catch(() => {});
+    watch(page);
+    await page.goto(`${server.url}?workers=2`, { waitUntil: 'load' });
+    await resumeTraining(expected);
+  });
+});
