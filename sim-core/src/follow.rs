@@ -13,6 +13,7 @@
 //! points along the path's first segment, and put at the path's first point.
 use crate::brain::{BrainGene, Network};
 use crate::development::develop;
+use crate::drag::DragForm;
 use crate::genotype::Genotype;
 use crate::path::Path;
 use crate::world::{Modulation, Swimmer, WorldSettings};
@@ -23,6 +24,12 @@ use serde::{Deserialize, Serialize};
 pub const K1: f64 = 0.1;
 pub const K2: f64 = 2.0;
 pub const K3: f64 = 1.0;
+/// Equation 11's weights `[k1, k2, k3]`, Table 1's values.
+pub const K: [f64; 3] = [K1, K2, K3];
+
+fn table1_k() -> [f64; 3] {
+    K
+}
 /// Equation 12's penalties for a heading failure and a blow-up, far above any
 /// integral of equation 11 a run can reach.
 pub const P_HEADING: f64 = 1.0e6;
@@ -51,6 +58,12 @@ pub struct FollowSettings {
     pub abort: bool,
     /// Stop once the far end of the path is reached.
     pub stop_at_end: bool,
+    /// Equation 11's `[k1, k2, k3]`; missing in JSON: Table 1's `[0.1, 2.0, 1.0]`.
+    #[serde(default = "table1_k")]
+    pub k: [f64; 3],
+    /// The hemisphere torque (equations 6 to 8); missing in JSON: the consistent form.
+    #[serde(default)]
+    pub drag_form: DragForm,
 }
 
 /// Where the creature starts: its rotation about its centre of mass and the
@@ -63,10 +76,16 @@ pub struct Placement {
 
 /// Measures the creature's straight-swimming heading and turns it onto the path.
 pub fn placement(g: &Genotype, path: &Path, dt: f32) -> Placement {
+    placement_in(g, path, dt, DragForm::Consistent)
+}
+
+/// `placement` in water of the given drag form.
+pub fn placement_in(g: &Genotype, path: &Path, dt: f32, drag_form: DragForm) -> Placement {
     let mut s = Swimmer::new(
         g,
         &WorldSettings {
             dt,
+            drag_form,
             ..Default::default()
         },
     );
@@ -131,6 +150,7 @@ pub struct Follower {
     target: Vec3,
     heading_limit: f32,
     check_until: u32,
+    k: [f64; 3],
     integral: f64,
     sum_d: f64,
     max_d: f64,
@@ -143,7 +163,12 @@ pub struct Follower {
 impl Follower {
     /// Sets `g` on `path` by its own heading (`placement`), with its brain or none.
     pub fn new(g: &Genotype, path: Path) -> Follower {
-        let place = placement(g, &path, 0.05);
+        Follower::in_water(g, path, DragForm::Consistent)
+    }
+
+    /// `new` in water of the given drag form (equations 6 to 8).
+    pub fn in_water(g: &Genotype, path: Path, drag_form: DragForm) -> Follower {
+        let place = placement_in(g, &path, 0.05, drag_form);
         let body_length = develop(g).body_length;
         let settings = FollowSettings {
             steps: u32::MAX,
@@ -152,6 +177,8 @@ impl Follower {
             check_until: u32::MAX,
             abort: false,
             stop_at_end: false,
+            k: K,
+            drag_form,
         };
         Follower::with(g, g.brain.as_ref(), path, &place, &settings)
     }
@@ -171,6 +198,7 @@ impl Follower {
             ph,
             &WorldSettings {
                 dt: settings.dt,
+                drag_form: settings.drag_form,
                 ..Default::default()
             },
         );
@@ -200,6 +228,7 @@ impl Follower {
             swimmer,
             heading_limit: settings.heading_limit,
             check_until: settings.check_until,
+            k: settings.k,
             integral: 0.0,
             sum_d: 0.0,
             max_d: 0.0,
@@ -257,7 +286,8 @@ impl Follower {
         let d_min = near.distance as f64;
         let v_t = v1.dot(self.path.direction(near.segment)) as f64;
         let a_t = ((v1 - v) / dt).dot((target - c).normalize_or_zero()) as f64;
-        self.integral += (K1 * d_min - K2 * v_t - K3 * a_t) * dt as f64;
+        let [k1, k2, k3] = self.k;
+        self.integral += (k1 * d_min - k2 * v_t - k3 * a_t) * dt as f64;
         self.sum_d += d_min;
         self.max_d = self.max_d.max(d_min);
         self.sum_vt += v_t;
@@ -364,6 +394,8 @@ pub fn report_settings(
             check_until: steps,
             abort: false,
             stop_at_end: true,
+            k: K,
+            drag_form: DragForm::Consistent,
         },
         place,
     ))

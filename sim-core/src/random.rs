@@ -1,12 +1,14 @@
-//! Random creatures within Table 1: the first generation of stage 1, and `evoswim random`.
+//! Random creatures within Table 1 (or narrower `GenerationRanges`): the first
+//! generation of stage 1, the GA's newcomers, and `evoswim random`.
 use crate::development::develop;
+use crate::generation::GenerationRanges;
 use crate::genotype::*;
 use crate::ranges::*;
 use crate::rng::Rng;
 
-/// A random controller gene: 2 to 6 control points in [-1, 1].
-pub fn random_controller(rng: &mut Rng) -> ControllerGene {
-    let n = rng.range_usize(CONTROL_POINTS.0, CONTROL_POINTS.1);
+/// A random controller gene: 2 to 6 control points (Table 1) in [-1, 1].
+pub fn random_controller(rng: &mut Rng, r: &GenerationRanges) -> ControllerGene {
+    let n = rng.range_usize(r.control_points.0, r.control_points.1);
     ControllerGene {
         points: (0..n)
             .map(|_| rng.range_f32(CONTROL_VALUE.0, CONTROL_VALUE.1))
@@ -16,59 +18,60 @@ pub fn random_controller(rng: &mut Rng) -> ControllerGene {
 }
 
 /// A random DOF: limits around the neutral pose, at least 0.2 rad either way.
-pub fn random_dof(rng: &mut Rng) -> DofGene {
+pub fn random_dof(rng: &mut Rng, r: &GenerationRanges) -> DofGene {
     DofGene {
         min: rng.range_f32(DOF_LIMIT.0 * 0.8, -0.2),
         max: rng.range_f32(0.2, DOF_LIMIT.1 * 0.8),
-        controller: random_controller(rng),
+        controller: random_controller(rng, r),
     }
 }
 
 /// A random node within Table 1's sizes, with 1 to 3 DOF.
-pub fn random_node(rng: &mut Rng) -> NodeGene {
-    let dofs = rng.range_usize(DOFS.0, DOFS.1);
+pub fn random_node(rng: &mut Rng, r: &GenerationRanges) -> NodeGene {
+    let dofs = rng.range_usize(r.dofs.0, r.dofs.1);
     NodeGene {
-        length: rng.range_f32(LENGTH.0, LENGTH.1),
-        radius: rng.range_f32(RADIUS.0, RADIUS.1),
+        length: rng.range_f32(r.length.0, r.length.1),
+        radius: rng.range_f32(r.radius.0, r.radius.1),
         recursion_limit: rng.range_usize(1, 3) as u32,
-        dofs: (0..dofs).map(|_| random_dof(rng)).collect(),
+        dofs: (0..dofs).map(|_| random_dof(rng, r)).collect(),
     }
 }
 
 /// A random edge between two given nodes.
-pub fn random_edge(rng: &mut Rng, from: usize, to: usize) -> EdgeGene {
+pub fn random_edge(rng: &mut Rng, r: &GenerationRanges, from: usize, to: usize) -> EdgeGene {
+    let scale = r.initial_scale();
     EdgeGene {
         from,
         to,
         l_percent: rng.unit_f32(),
-        theta: rng.range_f32(ANGLE.0, ANGLE.1),
-        phi: rng.range_f32(ANGLE.0, ANGLE.1),
-        delta: rng.range_f32(ANGLE.0, ANGLE.1),
-        length_scale: rng.range_f32(0.7, 1.3),
-        radius_scale: rng.range_f32(0.7, 1.3),
+        theta: rng.range_f32(r.theta.0, r.theta.1),
+        phi: rng.range_f32(r.phi.0, r.phi.1),
+        delta: rng.range_f32(r.delta.0, r.delta.1),
+        length_scale: rng.range_f32(scale.0, scale.1),
+        radius_scale: rng.range_f32(scale.0, scale.1),
     }
 }
 
-fn attempt(rng: &mut Rng) -> Genotype {
+fn attempt(rng: &mut Rng, r: &GenerationRanges) -> Genotype {
     let n = rng.range_usize(1, 4);
-    let nodes: Vec<NodeGene> = (0..n).map(|_| random_node(rng)).collect();
+    let nodes: Vec<NodeGene> = (0..n).map(|_| random_node(rng, r)).collect();
     let mut edges = Vec::new();
     // Every node reachable: node i hangs from an earlier node.
     for i in 1..n {
         let from = rng.range_usize(0, i - 1);
-        edges.push(random_edge(rng, from, i));
+        edges.push(random_edge(rng, r, from, i));
     }
     // A few more, possibly recursive.
     let extra = rng.range_usize(1, 3);
     for _ in 0..extra {
         let from = rng.range_usize(0, n - 1);
         let to = rng.range_usize(0, n - 1);
-        edges.push(random_edge(rng, from, to));
+        edges.push(random_edge(rng, r, from, to));
     }
     Genotype {
         format: GENOME_FORMAT.to_string(),
         version: GENOME_VERSION,
-        cycle_duration: rng.range_f32(CYCLE_DURATION.0, CYCLE_DURATION.1),
+        cycle_duration: rng.range_f32(r.cycle_duration.0, r.cycle_duration.1),
         root: 0,
         nodes,
         edges,
@@ -79,10 +82,16 @@ fn attempt(rng: &mut Rng) -> Genotype {
 
 /// A random valid genotype whose body has 3 to 10 parts (Table 1).
 pub fn random_genotype_with(rng: &mut Rng) -> Genotype {
+    random_genotype_within(rng, &GenerationRanges::default())
+}
+
+/// A random valid genotype within `r` (validated ranges): its genes drawn from
+/// them, its developed body of `r.body_parts` parts (drawn again until it is).
+pub fn random_genotype_within(rng: &mut Rng, r: &GenerationRanges) -> Genotype {
     loop {
-        let g = attempt(rng);
+        let g = attempt(rng, r);
         let parts = develop(&g).parts.len();
-        if (MIN_PARTS..=MAX_PARTS).contains(&parts) {
+        if r.parts_ok(parts) {
             debug_assert!(g.validate().is_ok());
             return g;
         }

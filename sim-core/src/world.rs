@@ -109,18 +109,18 @@ struct Momentum {
     angular: Vec3,
 }
 
-struct Part {
-    body: RigidBodyHandle,
+pub(crate) struct Part {
+    pub(crate) body: RigidBodyHandle,
     drag: DragCoefficients,
     mass: f32,
     inertia: Vec3,
 }
 
-struct Motor {
+pub(crate) struct Motor {
     /// The multibody link whose joint this DOF is.
-    link: usize,
+    pub(crate) link: usize,
     /// Index of the DOF's angle in rapier's 6-slot joint layout (3 + axis).
-    slot: usize,
+    pub(crate) slot: usize,
     min: f32,
     max: f32,
     points: Vec<f32>,
@@ -139,18 +139,21 @@ pub struct Swimmer {
     islands: IslandManager,
     broad_phase: BroadPhaseBvh,
     narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
+    pub(crate) bodies: RigidBodySet,
     colliders: ColliderSet,
     impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
+    pub(crate) multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,
     ccd: CCDSolver,
-    parts: Vec<Part>,
+    pub(crate) parts: Vec<Part>,
     /// Virtual links: body, mass and principal inertia.
     links: Vec<(RigidBodyHandle, f32, Vec3)>,
-    motors: Vec<Motor>,
+    pub(crate) motors: Vec<Motor>,
+    /// Per motor, the target angle (equation 1 mapped onto its limits) it aimed
+    /// for in the last step; read by `crate::inspect`.
+    pub(crate) targets: Vec<f32>,
     /// A joint of the creature's multibody (to reach it), if it has any joint.
-    multibody: Option<MultibodyJointHandle>,
+    pub(crate) multibody: Option<MultibodyJointHandle>,
     total_mass: f32,
     steps: u32,
     fitness: StraightFitness,
@@ -159,7 +162,7 @@ pub struct Swimmer {
     blew_up: Option<BlowUp>,
     /// With a brain: the modulation of the current cycle, the phase within it
     /// (0 to 1), and whether a new cycle starts at the next step.
-    modulation: Option<Modulation>,
+    pub(crate) modulation: Option<Modulation>,
     cycle_phase: f32,
     cycle_start: bool,
 }
@@ -206,6 +209,7 @@ impl Swimmer {
         let mut parts = Vec::with_capacity(phenotype.parts.len());
         let mut links = Vec::new();
         let mut motors = Vec::new();
+        let mut targets = Vec::new();
         let mut joints = Vec::new();
         let mut any_joint = None;
 
@@ -284,8 +288,9 @@ impl Swimmer {
             let slot = 3 + dof.axis;
             let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
             let l = mb.link_mut(link).expect("link of a joint just inserted");
-            l.joint
-                .set_spring(slot, dof.gains.stiffness, target_angle(u, dof.min, dof.max));
+            let target = target_angle(u, dof.min, dof.max);
+            l.joint.set_spring(slot, dof.gains.stiffness, target);
+            targets.push(target);
             let index = l.assembly_id();
             mb.damping_mut()[index] = dof.gains.damping;
             motors.push(Motor {
@@ -319,6 +324,7 @@ impl Swimmer {
             parts,
             links,
             motors,
+            targets,
             multibody,
             total_mass,
             steps: 0,
@@ -383,6 +389,7 @@ impl Swimmer {
                 None => control_signal(&m.points, d, m.phase, t),
             };
             let target = target_angle(u, m.min, m.max);
+            self.targets[k] = target;
             if let Some(l) = mb.link_mut(m.link) {
                 let q = l.joint.coords()[m.slot];
                 let rest = q + (target - q).clamp(-m.reach, m.reach);

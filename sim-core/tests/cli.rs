@@ -429,3 +429,160 @@ fn mjcf_exports_the_developed_body() {
     );
     assert_refused(&run(&["mjcf"]), "--creature");
 }
+
+fn evolve_json(args: &[&str]) -> (serde_json::Value, sim_core::genotype::Genotype) {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let out = tmp(&format!("settings-evolved-{k}.json"));
+    let mut all = vec!["evolve", "--quiet", "--out", out.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let o = run(&all);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let g =
+        sim_core::genotype::Genotype::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    (r, g)
+}
+
+#[test]
+fn evolve_takes_a_settings_file() {
+    // The same run from flags and from a file of EvolveSettings JSON.
+    let file = write(
+        "evolve-settings.json",
+        r#"{"seed": 9, "population": 12, "generations": 3, "steps": 80}"#,
+    );
+    let (flags, g1) = evolve_json(&[
+        "--seed",
+        "9",
+        "--population",
+        "12",
+        "--generations",
+        "3",
+        "--steps",
+        "80",
+    ]);
+    let (from_file, g2) = evolve_json(&["--settings", &file]);
+    assert_eq!(flags["history"], from_file["history"]);
+    assert_eq!((g1.nodes, g1.edges), (g2.nodes.clone(), g2.edges.clone()));
+    let made_by = g2.provenance.as_ref().unwrap()["made_by"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(made_by.contains("--settings"), "{made_by}");
+    // A flag overrides the file.
+    let (seed10, _) = evolve_json(&["--settings", &file, "--seed", "10"]);
+    assert_eq!(seed10["seed"], 10);
+    assert_ne!(seed10["history"], flags["history"]);
+    // Narrowed ranges reach the run: the champion's genes lie inside them.
+    let narrow = write(
+        "evolve-narrow.json",
+        r#"{"seed": 9, "population": 12, "generations": 3, "steps": 80,
+            "ranges": {"radius": [0.3, 0.35], "length": [0.5, 0.6], "body_parts": [4, 5], "scale": [1, 1]},
+            "drag_form": "printed"}"#,
+    );
+    let (r, g) = evolve_json(&["--settings", &narrow]);
+    assert_ne!(r["history"], flags["history"]);
+    for n in &g.nodes {
+        assert!(
+            (0.3..=0.35).contains(&n.radius) && (0.5..=0.6).contains(&n.length),
+            "{n:?}"
+        );
+    }
+    let parts = r["body_parts"].as_u64().unwrap();
+    assert!((4..=5).contains(&parts), "{parts}");
+    let settings = &g.provenance.as_ref().unwrap()["settings"];
+    assert_eq!(settings["drag_form"], "printed");
+    assert_eq!(settings["ranges"]["body_parts"], serde_json::json!([4, 5]));
+}
+
+#[test]
+fn evolve_refuses_a_bad_settings_file_in_one_line() {
+    let out = tmp("never.json");
+    let out = out.to_str().unwrap();
+    for (text, needle) in [
+        (
+            r#"{"seed": 1, "ranges": {"radius": [0.05, 0.3]}}"#,
+            "ranges.radius: [0.05, 0.3] is outside the allowed [0.1, 0.4]",
+        ),
+        (
+            r#"{"seed": 1, "ranges": {"radius": [0.3, 0.2]}}"#,
+            "ranges.radius: min 0.3 is above max 0.2",
+        ),
+        (
+            r#"{"seed": 1, "elite_fraction": 1.5}"#,
+            "elite_fraction: 1.5 is out of range [0, 1]",
+        ),
+        (
+            r#"{"seed": 1, "mutation": {"drop_edge": 7}}"#,
+            "mutation.drop_edge",
+        ),
+        (r#"{"seed": 1, "drag_form": "wet"}"#, "drag_form"),
+        (r#"{"seed": 1, "colour": "red"}"#, "colour"),
+        (
+            r#"{"seed": 1, "population": 1}"#,
+            "population: 1 is out of range",
+        ),
+        ("{not json", "invalid JSON"),
+    ] {
+        let f = write("bad-settings.json", text);
+        let o = run(&["evolve", "--settings", &f, "--out", out]);
+        assert_refused(&o, needle);
+        assert_refused(&o, "bad-settings.json");
+    }
+    // Without a seed in the file or on the command line.
+    let f = write("no-seed.json", r#"{"population": 4}"#);
+    assert_refused(&run(&["evolve", "--settings", &f, "--out", out]), "--seed");
+}
+
+#[test]
+fn train_takes_k_weights_from_a_settings_file() {
+    let creature = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../public/creatures/swimmer-seed2.json"
+    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../public/paths/s-curve.json");
+    let train = |settings: &str| {
+        static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        let file = write(&format!("train-settings-{k}.json"), settings);
+        let out = tmp(&format!("trained-{k}.json"));
+        let o = run(&[
+            "train",
+            "--creature",
+            creature,
+            "--path",
+            path,
+            "--settings",
+            &file,
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let paper = train(r#"{"seed": 1, "population": 6, "generations": 2, "steps": 100}"#);
+    let same = train(
+        r#"{"seed": 1, "population": 6, "generations": 2, "steps": 100, "k1": 0.1, "k2": 2.0, "k3": 1.0}"#,
+    );
+    assert_eq!(paper["history"], same["history"]);
+    let other = train(
+        r#"{"seed": 1, "population": 6, "generations": 2, "steps": 100, "k1": 1.0, "k2": 0.0, "k3": 0.0}"#,
+    );
+    assert_ne!(paper["best_fitness"], other["best_fitness"]);
+    let f = write("bad-train.json", r#"{"seed": 1, "k3": -2}"#);
+    assert_refused(
+        &run(&[
+            "train",
+            "--creature",
+            creature,
+            "--path",
+            path,
+            "--settings",
+            &f,
+            "--out",
+            "/tmp/x.json",
+        ]),
+        "k3: -2 is out of range [0, 100]",
+    );
+}

@@ -95,6 +95,8 @@ fn failure_scores_are_p_or_q_plus_the_mean() {
         check_until: 400,
         abort: true,
         stop_at_end: false,
+        k: sim_core::follow::K,
+        drag_form: Default::default(),
     };
     let r = follow(&g, None, &path, &place, &settings, &mut ());
     assert_eq!(r.group, Group::HeadingFailure);
@@ -127,6 +129,8 @@ fn a_creature_makes_progress_along_a_path_straight_ahead() {
         check_until: 600,
         abort: false,
         stop_at_end: true,
+        k: sim_core::follow::K,
+        drag_form: Default::default(),
     };
     let r = follow(&g, None, &path, &place, &settings, &mut ());
     assert!(r.progress > 0.3, "{r:?}");

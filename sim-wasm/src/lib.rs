@@ -105,6 +105,19 @@ impl Swimmer {
     pub fn fitness(&self) -> f32 {
         self.0.fitness()
     }
+
+    /// The run so far as `evoswim swim` reports it (distance and fitness in f64),
+    /// the same JSON as the CLI after as many steps.
+    pub fn report_json(&self) -> String {
+        sim_core::swim::report(&self.0).to_json()
+    }
+
+    /// What the last step applied, in one buffer (`sim_core::inspect`): per part the
+    /// drag force and torque (world axes), per DOF the joint's anchor and axis, the
+    /// motor's target and actual angle. The layout is in `sim_core::inspect`'s doc.
+    pub fn overlay(&self) -> Vec<f32> {
+        self.0.overlay()
+    }
 }
 
 use sim_core::ga::evaluation::{evaluate, EvalSettings, Scored};
@@ -112,18 +125,29 @@ use sim_core::ga::stage1::{EvolveSettings, Stage1};
 
 /// One stage-1 evaluation, for a pool worker: the genome JSON in, the evaluation
 /// JSON (`{fitness, distance, steps, outcome}`) out. `cull` is the interim cull's
-/// threshold from `Evolution.cull_threshold()`, or undefined.
+/// threshold from `Evolution.cull_threshold()`, or undefined; `drag_form` is
+/// `"consistent"` (undefined: the same) or `"printed"`.
 #[wasm_bindgen]
 pub fn evaluate_json(
     genome_json: &str,
     steps: u32,
     dt: f32,
     cull: Option<f64>,
+    drag_form: Option<String>,
 ) -> Result<String, JsError> {
     let genotype = Genotype::from_json(genome_json).map_err(err)?;
     sim_core::swim::check_steps(steps).map_err(err)?;
     sim_core::world::check_dt(dt).map_err(err)?;
-    let e = evaluate(&genotype, &EvalSettings { steps, dt }, cull);
+    let drag_form = settings_ui::drag_form(drag_form.as_deref()).map_err(err)?;
+    let e = evaluate(
+        &genotype,
+        &EvalSettings {
+            steps,
+            dt,
+            drag_form,
+        },
+        cull,
+    );
     Ok(serde_json::to_string(&e).expect("evaluation serialises"))
 }
 
@@ -383,6 +407,11 @@ impl Follower {
         self.0.outputs().to_vec()
     }
 
+    /// As `Swimmer.overlay()`, with the brain's scale and phase outputs per DOF.
+    pub fn overlay(&self) -> Vec<f32> {
+        self.0.overlay()
+    }
+
     pub fn steps(&self) -> u32 {
         self.0.swimmer().steps_done()
     }
@@ -394,5 +423,82 @@ impl Follower {
     /// The follow report so far, as JSON.
     pub fn report_json(&self) -> String {
         serde_json::to_string(&self.0.report()).expect("serialises")
+    }
+}
+
+/// The settings panel's needs: the paper's settings, their validation, and a
+/// creature swimming (or following a path) in water of either drag form.
+mod settings_ui {
+    use sim_core::drag::DragForm;
+    use sim_core::error::InputError;
+
+    /// `"consistent"` (or none) or `"printed"`.
+    pub fn drag_form(name: Option<&str>) -> Result<DragForm, InputError> {
+        match name {
+            None | Some("consistent") => Ok(DragForm::Consistent),
+            Some("printed") => Ok(DragForm::Printed),
+            Some(other) => Err(InputError::new(
+                "drag_form",
+                format!("{other:?} is neither \"consistent\" nor \"printed\""),
+            )),
+        }
+    }
+}
+
+/// Stage 1's settings, every field: the paper's values (Table 1, section 8).
+#[wasm_bindgen]
+pub fn default_evolve_settings_json() -> String {
+    serde_json::to_string(&EvolveSettings::default()).expect("serialises")
+}
+
+/// Stage 2's settings, every field: the paper's values (Table 1, sections 7 and 8).
+#[wasm_bindgen]
+pub fn default_train_settings_json() -> String {
+    serde_json::to_string(&TrainSettings::default()).expect("serialises")
+}
+
+/// Checks `EvolveSettings` JSON as `new Evolution` would; returns it with every
+/// field, or throws the one-line error naming the field.
+#[wasm_bindgen]
+pub fn check_evolve_settings_json(settings_json: &str) -> Result<String, JsError> {
+    let s: EvolveSettings = sim_core::error::parse_json(settings_json).map_err(err)?;
+    s.validate().map_err(err)?;
+    Ok(serde_json::to_string(&s).expect("serialises"))
+}
+
+/// Checks `TrainSettings` JSON as `new Training` would; returns it with every
+/// field, or throws the one-line error naming the field.
+#[wasm_bindgen]
+pub fn check_train_settings_json(settings_json: &str) -> Result<String, JsError> {
+    let s: TrainSettings = sim_core::error::parse_json(settings_json).map_err(err)?;
+    s.validate().map_err(err)?;
+    Ok(serde_json::to_string(&s).expect("serialises"))
+}
+
+#[wasm_bindgen]
+impl Swimmer {
+    /// As the constructor, in water of drag form `drag_form` (`"consistent"` or `"printed"`).
+    pub fn in_water(genome_json: &str, dt: f32, drag_form: &str) -> Result<Swimmer, JsError> {
+        let genotype = Genotype::from_json(genome_json).map_err(err)?;
+        let mut settings = WorldSettings::with_dt(dt).map_err(err)?;
+        settings.drag_form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
+        Ok(Swimmer(CoreSwimmer::new(&genotype, &settings)))
+    }
+}
+
+#[wasm_bindgen]
+impl Follower {
+    /// As the constructor, in water of drag form `drag_form` (`"consistent"` or `"printed"`).
+    pub fn in_water(
+        genome_json: &str,
+        path_json: &str,
+        drag_form: &str,
+    ) -> Result<Follower, JsError> {
+        let g = Genotype::from_json(genome_json).map_err(err)?;
+        let path = Path::from_json(path_json).map_err(err)?;
+        let form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
+        Ok(Follower(sim_core::follow::Follower::in_water(
+            &g, path, form,
+        )))
     }
 }

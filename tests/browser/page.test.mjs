@@ -104,7 +104,8 @@ describe('the page in Chromium', () => {
     const parts = Number(await page.getByTestId('body-parts').textContent());
     assert.ok(parts >= 3 && parts <= 10, `body parts ${parts}`);
     const note = (await page.getByTestId('creature-note').textContent()) ?? '';
-    assert.match(note, /reference|random creature/i);
+    // The gallery's default creature (public/gallery.json), or the fallbacks.
+    assert.match(note, /Swimmer, seed 3|reference|random creature/i);
     // Every request the page made was served (the reference may be absent for now).
     const failed = server.requests.filter(([status, path]) => status !== 200 && !path.endsWith('creatures/reference.json'));
     assert.deepEqual(failed, []);
@@ -163,11 +164,11 @@ describe('the page in Chromium', () => {
     check(() => assert.deepEqual(unexpected(), []));
   });
 
-  it('explains a bad reference.json in one line and swims a random creature instead', async () => {
+  it("explains a bad default creature's file in one line and swims a random creature instead", async () => {
     const other = await context.newPage();
     const errors = [];
     other.on('pageerror', (err) => errors.push(err.message));
-    await other.route('**/creatures/reference.json', (route) =>
+    await other.route('**/creatures/swimmer-seed3.json', (route) =>
       route.fulfill({ status: 200, contentType: 'application/json', body: '{"format": "not-a-genome"}' }),
     );
     try {
@@ -177,7 +178,7 @@ describe('the page in Chromium', () => {
       assert.equal(await error.isVisible(), true);
       assert.equal(await error.getAttribute('role'), 'alert');
       const text = (await error.textContent()) ?? '';
-      assert.match(text, /^creatures\/reference\.json: \S/);
+      assert.match(text, /^creatures\/swimmer-seed3\.json: \S/);
       assert.doesNotMatch(text, /\n/);
       assert.match((await other.getByTestId('creature-note').textContent()) ?? '', /random creature/);
       assert.deepEqual(errors, []);

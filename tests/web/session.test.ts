@@ -115,6 +115,25 @@ describe('the worker session', () => {
     }
   });
 
+  it("sends the swimmer's own report (evoswim swim's f64 distance and fitness) when it has one, and never its NaN", () => {
+    let report = { distance: 1.2345678901234567, fitness: 9.87654321 };
+    class Reporting extends FakeSwimmer {
+      reportJson(): string {
+        return JSON.stringify(report);
+      }
+    }
+    const s = new Session({ makeSwimmer: (genome, dt) => new Reporting(genome, dt), randomGenome: (seed) => `random ${seed}` });
+    s.handle({ type: 'load', genome: 'g', dt: 0.05 });
+    const p = poses(s.handle({ type: 'frame', steps: 3 }));
+    expect(p.distance).toBe(1.2345678901234567);
+    expect(p.fitness).toBe(9.87654321);
+    // JSON has no NaN: a report with nulls falls back on finite numbers.
+    report = { distance: null, fitness: null } as never;
+    const q = poses(s.handle({ type: 'frame', steps: 1 }));
+    expect(q.distance).toBeCloseTo(0.04, 6);
+    expect(q.fitness).toBe(0);
+  });
+
   it('frees the previous swimmer on every load, and on close', () => {
     const { s, made } = session();
     s.handle({ type: 'load', genome: 'a', dt: 0.05 });

@@ -2,14 +2,22 @@
 // scripts/build-wasm.mjs). Everything else goes through these typed wrappers.
 import init, * as pkg from '../pkg/sim_wasm.js';
 
+/** The instance's linear memory, once instantiated. */
+let memory: WebAssembly.Memory | null = null;
+
 /** In a browser or worker: fetch and instantiate the module next to the package. */
 export async function initWeb(): Promise<void> {
-  await init();
+  memory = (await init()).memory;
 }
 
 /** Under Node (vitest): instantiate from the module's bytes. */
 export function initNode(bytes: BufferSource): void {
-  pkg.initSync({ module: bytes });
+  memory = pkg.initSync({ module: bytes }).memory;
+}
+
+/** Bytes of this instance's wasm memory (it only grows: a leak shows as growth); 0 before instantiation. */
+export function wasmMemoryBytes(): number {
+  return memory?.buffer.byteLength ?? 0;
 }
 
 /** The sim-wasm crate's version. */
@@ -59,6 +67,7 @@ interface RawBody {
   com(): Float32Array;
   steps(): number;
   blew_up(): boolean;
+  overlay(): Float32Array;
   free(): void;
 }
 
@@ -121,13 +130,21 @@ abstract class Body<R extends RawBody> extends Owned<R> {
   blewUp(): boolean {
     return this.live.blew_up();
   }
+
+  /**
+   * What the last step applied, in one fresh buffer (sim-core `inspect`; layout in
+   * `web/src/shared/overlay.ts`): drag per part, joint axes and angles per DOF.
+   */
+  overlay(): Float32Array {
+    return this.live.overlay();
+  }
 }
 
 /** One creature stepping in its own world. Owns wasm memory: call `free()` when done. */
 export class Swimmer extends Body<pkg.Swimmer> {
-  /** Throws an Error with a one-line message for a bad genome or dt. */
-  constructor(genome: string, dt: number) {
-    super(new pkg.Swimmer(genome, dt), 'Swimmer');
+  /** Throws an Error with a one-line message for a bad genome or dt. `drag`: the hemisphere torque (default 'consistent'). */
+  constructor(genome: string, dt: number, drag?: 'consistent' | 'printed') {
+    super(drag === undefined ? new pkg.Swimmer(genome, dt) : pkg.Swimmer.in_water(genome, dt, drag), 'Swimmer');
   }
 
   /** Simulated seconds so far. */
@@ -138,6 +155,11 @@ export class Swimmer extends Body<pkg.Swimmer> {
   /** Equation 10 fitness so far. */
   fitness(): number {
     return this.live.fitness();
+  }
+
+  /** The run so far as `evoswim swim` reports it (its JSON, the CLI's bytes after as many steps). */
+  reportJson(): string {
+    return this.live.report_json();
   }
 }
 
@@ -168,8 +190,8 @@ export interface GenerationStats {
  * back to `Evolution` unchanged, so no float is re-formatted on the way).
  * `cull` is `Evolution.cullThreshold()`. Pure and deterministic.
  */
-export function evaluateJson(genome: string, steps: number, dt: number, cull: number | null | undefined): string {
-  return pkg.evaluate_json(genome, steps, dt, cull ?? null);
+export function evaluateJson(genome: string, steps: number, dt: number, cull: number | null | undefined, drag?: 'consistent' | 'printed'): string {
+  return pkg.evaluate_json(genome, steps, dt, cull ?? null, drag ?? null);
 }
 
 /** What `Evolution.ask()` hands out: an index in the population and its genome JSON. */
@@ -297,8 +319,8 @@ export function followJson(genome: string, path: string, steps?: number): string
 /** A creature (with its brain, if the genome has one) swimming a path. Owns wasm memory: call `free()`. */
 export class Follower extends Body<pkg.Follower> {
   /** Throws an Error with a one-line message for a bad genome or path. */
-  constructor(genome: string, path: string) {
-    super(new pkg.Follower(genome, path), 'Follower');
+  constructor(genome: string, path: string, drag?: 'consistent' | 'printed') {
+    super(drag === undefined ? new pkg.Follower(genome, path) : pkg.Follower.in_water(genome, path, drag), 'Follower');
   }
 
   /** The current target point (a fresh array of 3). */
@@ -341,4 +363,27 @@ export class Training extends GaRun<pkg.Training> {
     return this.live.context_json();
   }
 
+}
+
+// ---------------------------------------------------------------------------
+// The settings panel (web/src/client/gui.ts): the paper's settings and their checks.
+
+/** sim-core `EvolveSettings::default()` (every field), as JSON. */
+export function defaultEvolveSettingsJson(): string {
+  return pkg.default_evolve_settings_json();
+}
+
+/** sim-core `TrainSettings::default()` (every field), as JSON. */
+export function defaultTrainSettingsJson(): string {
+  return pkg.default_train_settings_json();
+}
+
+/** Checks `EvolveSettings` JSON as `Evolution.create` would: the full settings JSON, or throws the one-line error. */
+export function checkEvolveSettingsJson(settingsJson: string): string {
+  return pkg.check_evolve_settings_json(settingsJson);
+}
+
+/** Checks `TrainSettings` JSON as `Training.create` would: the full settings JSON, or throws the one-line error. */
+export function checkTrainSettingsJson(settingsJson: string): string {
+  return pkg.check_train_settings_json(settingsJson);
 }

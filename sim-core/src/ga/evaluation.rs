@@ -8,6 +8,7 @@
 //! scaled to a quarter run, and a creature below a fifth of that at the quarter mark
 //! is stopped: threshold = 0.25 * 0.2 * f_least. Only when f_least > 0: a fifth of a
 //! negative fitness lies above it, which would cull better creatures than the least.
+use crate::drag::DragForm;
 use crate::genotype::Genotype;
 use crate::world::{Swimmer, WorldSettings};
 use serde::{Deserialize, Serialize};
@@ -62,12 +63,16 @@ pub struct Scored {
 pub struct EvalSettings {
     pub steps: u32,
     pub dt: f32,
+    /// The hemisphere torque (equations 6 to 8); missing in JSON: the consistent form.
+    #[serde(default)]
+    pub drag_form: DragForm,
 }
 
 impl EvalSettings {
     pub fn world(&self) -> WorldSettings {
         WorldSettings {
             dt: self.dt,
+            drag_form: self.drag_form,
             ..Default::default()
         }
     }

@@ -3,12 +3,18 @@
 //! second parent's nodes reachable from there are appended, with their edges, and
 //! nodes of the first parent that are no longer connected are dropped.
 use crate::ga::graph::{prune, reachable};
+use crate::generation::GenerationRanges;
 use crate::genotype::Genotype;
 use crate::random::random_edge;
 use crate::ranges::{MAX_EDGES, MAX_NODES};
 use crate::rng::Rng;
 
 pub fn graft(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {
+    graft_within(a, b, &GenerationRanges::default(), rng)
+}
+
+/// Grafting; a new edge (when the first parent has none to redirect) is drawn within `r`.
+pub fn graft_within(a: &Genotype, b: &Genotype, r: &GenerationRanges, rng: &mut Rng) -> Genotype {
     let mut child = Genotype {
         brain: None,
         provenance: None,
@@ -34,7 +40,7 @@ pub fn graft(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {
     if a.edges.is_empty() {
         // No edge of the first parent to redirect: a new one from a random node.
         let from = rng.range_usize(0, offset - 1);
-        let e = random_edge(rng, from, map[start]);
+        let e = random_edge(rng, r, from, map[start]);
         child.edges.insert(0, e);
     } else {
         let which = rng.range_usize(0, a.edges.len() - 1);

@@ -2,8 +2,11 @@
 //! parameter of the nodes, edges and controllers may be nudged by a Gaussian step of
 //! a tenth of its range, clamped to the range (Table 1's where the paper gives one);
 //! and the graph itself may change: a node or an edge added or dropped, a recursion
-//! limit changed, a DOF or a control point added or dropped.
+//! limit changed, a DOF or a control point added or dropped. The ranges are the
+//! run's `GenerationRanges` (Table 1's by default).
+use crate::error::{check_range, InputError};
 use crate::ga::graph::prune;
+use crate::generation::GenerationRanges;
 use crate::genotype::Genotype;
 use crate::random::{random_dof, random_edge, random_node};
 use crate::ranges::*;
@@ -44,6 +47,31 @@ impl Default for MutationRates {
     }
 }
 
+impl MutationRates {
+    /// Every rate finite and in range: the graph changes are probabilities (0 to 1),
+    /// the step a fraction of a range (0 to 1), the parameter count 0 to 100.
+    pub fn validate(&self) -> Result<(), InputError> {
+        check_range(
+            "mutation.parameters_per_genotype",
+            self.parameters_per_genotype,
+            (0.0, 100.0),
+        )?;
+        for (name, x) in [
+            ("step", self.step),
+            ("add_node", self.add_node),
+            ("drop_node", self.drop_node),
+            ("add_edge", self.add_edge),
+            ("drop_edge", self.drop_edge),
+            ("recursion", self.recursion),
+            ("dof_count", self.dof_count),
+            ("point_count", self.point_count),
+        ] {
+            check_range(&format!("mutation.{name}"), x, (0.0, 1.0))?;
+        }
+        Ok(())
+    }
+}
+
 fn nudge(x: &mut f32, range: (f32, f32), step: f32, rng: &mut Rng) {
     let span = range.1 - range.0;
     *x = (*x + rng.normal_f32() * step * span).clamp(range.0, range.1);
@@ -68,20 +96,21 @@ fn parameter_count(g: &Genotype) -> usize {
 pub fn mutate_parameters(
     g: &mut Genotype,
     rates: &MutationRates,
+    r: &GenerationRanges,
     phase_shift: bool,
     rng: &mut Rng,
 ) {
     let p = (rates.parameters_per_genotype / parameter_count(g) as f32).min(1.0);
     let s = rates.step;
     if rng.chance(p) {
-        nudge(&mut g.cycle_duration, CYCLE_DURATION, s, rng);
+        nudge(&mut g.cycle_duration, r.cycle_duration, s, rng);
     }
     for n in g.nodes.iter_mut() {
         if rng.chance(p) {
-            nudge(&mut n.length, LENGTH, s, rng);
+            nudge(&mut n.length, r.length, s, rng);
         }
         if rng.chance(p) {
-            nudge(&mut n.radius, RADIUS, s, rng);
+            nudge(&mut n.radius, r.radius, s, rng);
         }
         for d in n.dofs.iter_mut() {
             if rng.chance(p) {
@@ -105,25 +134,35 @@ pub fn mutate_parameters(
         if rng.chance(p) {
             nudge(&mut e.l_percent, (0.0, 1.0), s, rng);
         }
-        for a in [&mut e.theta, &mut e.phi, &mut e.delta] {
+        for (a, range) in [
+            (&mut e.theta, r.theta),
+            (&mut e.phi, r.phi),
+            (&mut e.delta, r.delta),
+        ] {
             if rng.chance(p) {
-                nudge(a, ANGLE, s, rng);
+                nudge(a, range, s, rng);
             }
         }
         if rng.chance(p) {
-            nudge(&mut e.length_scale, SCALE, s, rng);
+            nudge(&mut e.length_scale, r.scale, s, rng);
         }
         if rng.chance(p) {
-            nudge(&mut e.radius_scale, SCALE, s, rng);
+            nudge(&mut e.radius_scale, r.scale, s, rng);
         }
     }
 }
 
 /// Mutates the graph in place; the result stays within every bound.
-pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, rng: &mut Rng) {
+pub fn mutate_graph(
+    g: &mut Genotype,
+    rates: &MutationRates,
+    r: &GenerationRanges,
+    phase_shift: bool,
+    rng: &mut Rng,
+) {
     let n = g.nodes.len();
     if rng.chance(rates.add_node) && n < MAX_NODES && g.edges.len() < MAX_EDGES {
-        let mut node = random_node(rng);
+        let mut node = random_node(rng, r);
         if phase_shift {
             for d in node.dofs.iter_mut() {
                 d.controller.phase = rng.unit_f32();
@@ -131,7 +170,7 @@ pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, 
         }
         g.nodes.push(node);
         let from = rng.range_usize(0, n - 1);
-        g.edges.push(random_edge(rng, from, n));
+        g.edges.push(random_edge(rng, r, from, n));
     }
     if rng.chance(rates.drop_node) && g.nodes.len() > 1 {
         let victim = rng.range_usize(0, g.nodes.len() - 1);
@@ -155,7 +194,7 @@ pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, 
     if rng.chance(rates.add_edge) && g.edges.len() < MAX_EDGES {
         let from = rng.range_usize(0, n - 1);
         let to = rng.range_usize(0, n - 1);
-        g.edges.push(random_edge(rng, from, to));
+        g.edges.push(random_edge(rng, r, from, to));
     }
     if rng.chance(rates.drop_edge) && !g.edges.is_empty() {
         let i = rng.range_usize(0, g.edges.len() - 1);
@@ -169,9 +208,9 @@ pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, 
     }
     if rng.chance(rates.dof_count) {
         let node = &mut g.nodes[rng.range_usize(0, n - 1)];
-        if rng.chance(0.5) && node.dofs.len() < DOFS.1 {
-            node.dofs.push(random_dof(rng));
-        } else if node.dofs.len() > DOFS.0 {
+        if rng.chance(0.5) && node.dofs.len() < r.dofs.1 {
+            node.dofs.push(random_dof(rng, r));
+        } else if node.dofs.len() > r.dofs.0 {
             node.dofs.pop();
         }
     }
@@ -179,10 +218,10 @@ pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, 
         let node = &mut g.nodes[rng.range_usize(0, n - 1)];
         let k = rng.range_usize(0, node.dofs.len() - 1);
         let pts = &mut node.dofs[k].controller.points;
-        if rng.chance(0.5) && pts.len() < CONTROL_POINTS.1 {
+        if rng.chance(0.5) && pts.len() < r.control_points.1 {
             let at = rng.range_usize(0, pts.len());
             pts.insert(at, rng.range_f32(CONTROL_VALUE.0, CONTROL_VALUE.1));
-        } else if pts.len() > CONTROL_POINTS.0 {
+        } else if pts.len() > r.control_points.0 {
             let at = rng.range_usize(0, pts.len() - 1);
             pts.remove(at);
         }
@@ -190,8 +229,19 @@ pub fn mutate_graph(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, 
     prune(g);
 }
 
-/// Both kinds of mutation.
+/// Both kinds of mutation, within Table 1's ranges.
 pub fn mutate(g: &mut Genotype, rates: &MutationRates, phase_shift: bool, rng: &mut Rng) {
-    mutate_parameters(g, rates, phase_shift, rng);
-    mutate_graph(g, rates, phase_shift, rng);
+    mutate_within(g, rates, &GenerationRanges::default(), phase_shift, rng);
+}
+
+/// Both kinds of mutation, within `r`.
+pub fn mutate_within(
+    g: &mut Genotype,
+    rates: &MutationRates,
+    r: &GenerationRanges,
+    phase_shift: bool,
+    rng: &mut Rng,
+) {
+    mutate_parameters(g, rates, r, phase_shift, rng);
+    mutate_graph(g, rates, r, phase_shift, rng);
 }

@@ -5,17 +5,23 @@
 //! of parents drawn by roulette wheel: 30% a copy of one of them (the fitter with
 //! probability 0.9), 30% a crossover, 30% a grafting, 10% a new random creature; all
 //! but the random ones are then mutated. A child that develops into fewer than 3
-//! parts (Table 1) is bred again from its own seed stream.
+//! parts (Table 1; `ranges.body_parts` in general) is bred again from its own seed
+//! stream.
+//!
+//! The four breeding rates are relative weights: each child's way of being made is
+//! drawn with probability rate / (sum of the four), so they need not add up to 1
+//! (the paper's 30/30/30/10 do). Each lies in [0, 1]; their sum must be above 0.
 use crate::development::develop;
+use crate::drag::DragForm;
 use crate::error::InputError;
 use crate::ga::crossover::crossover;
 use crate::ga::evaluation::{cull_threshold, EvalSettings, Evaluation};
-use crate::ga::grafting::graft;
-use crate::ga::mutation::{mutate, MutationRates};
+use crate::ga::grafting::graft_within;
+use crate::ga::mutation::{mutate_within, MutationRates};
 use crate::ga::selection::{roulette, roulette_weights, tournament};
+use crate::generation::GenerationRanges;
 use crate::genotype::Genotype;
-use crate::random::random_genotype_with;
-use crate::ranges::MIN_PARTS;
+use crate::random::random_genotype_within;
 use crate::rng::{derive_seed, Rng};
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +47,10 @@ pub struct EvolveSettings {
     /// Probability that a copy takes the fitter parent.
     pub fitter_probability: f32,
     pub mutation: MutationRates,
+    /// The ranges new genes are drawn from (Table 1 by default).
+    pub ranges: GenerationRanges,
+    /// The hemisphere torque of equations 6 to 8 the evaluations use.
+    pub drag_form: DragForm,
 }
 
 impl Default for EvolveSettings {
@@ -60,6 +70,8 @@ impl Default for EvolveSettings {
             random_rate: 0.1,
             fitter_probability: 0.9,
             mutation: MutationRates::default(),
+            ranges: GenerationRanges::default(),
+            drag_form: DragForm::Consistent,
         }
     }
 }
@@ -81,9 +93,11 @@ impl EvolveSettings {
         if sum <= 0.0 {
             return Err(InputError::new(
                 "copy_rate",
-                "the four breeding rates add up to zero",
+                "the four breeding rates (copy, crossover, graft, random) add up to zero; at least one must be above 0",
             ));
         }
+        self.mutation.validate()?;
+        self.ranges.validate()?;
         Ok(())
     }
 
@@ -91,6 +105,7 @@ impl EvolveSettings {
         EvalSettings {
             steps: self.steps,
             dt: self.dt,
+            drag_form: self.drag_form,
         }
     }
 
@@ -155,7 +170,7 @@ impl Stage1 {
         let population = (0..settings.population)
             .map(|i| {
                 let mut rng = Rng::new(derive_seed(settings.seed, 0, i as u64));
-                random_with_phase(&mut rng, settings.phase_shift)
+                random_with_phase(&mut rng, &settings.ranges, settings.phase_shift)
             })
             .collect();
         Ok(Stage1 {
@@ -360,8 +375,8 @@ impl Stage1 {
     }
 }
 
-fn random_with_phase(rng: &mut Rng, phase_shift: bool) -> Genotype {
-    let mut g = random_genotype_with(rng);
+fn random_with_phase(rng: &mut Rng, ranges: &GenerationRanges, phase_shift: bool) -> Genotype {
+    let mut g = random_genotype_within(rng, ranges);
     if phase_shift {
         for n in g.nodes.iter_mut() {
             for d in n.dofs.iter_mut() {
@@ -384,7 +399,10 @@ pub fn breed_child(
     for _attempt in 0..16 {
         let x = rng.unit_f32() * total;
         let (mut child, origin) = if x < s.random_rate {
-            return (random_with_phase(rng, s.phase_shift), Origin::Random);
+            return (
+                random_with_phase(rng, &s.ranges, s.phase_shift),
+                Origin::Random,
+            );
         } else {
             let a = roulette(weights, rng);
             let b = roulette(weights, rng);
@@ -398,10 +416,13 @@ pub fn breed_child(
                     Origin::Crossover,
                 )
             } else {
-                (graft(&population[a], &population[b], rng), Origin::Graft)
+                (
+                    graft_within(&population[a], &population[b], &s.ranges, rng),
+                    Origin::Graft,
+                )
             }
         };
-        mutate(&mut child, &s.mutation, s.phase_shift, rng);
+        mutate_within(&mut child, &s.mutation, &s.ranges, s.phase_shift, rng);
         if !s.phase_shift {
             for n in child.nodes.iter_mut() {
                 for d in n.dofs.iter_mut() {
@@ -409,9 +430,12 @@ pub fn breed_child(
                 }
             }
         }
-        if child.validate().is_ok() && develop(&child).parts.len() >= MIN_PARTS {
+        if child.validate().is_ok() && s.ranges.parts_ok(develop(&child).parts.len()) {
             return (child, origin);
         }
     }
-    (random_with_phase(rng, s.phase_shift), Origin::Random)
+    (
+        random_with_phase(rng, &s.ranges, s.phase_shift),
+        Origin::Random,
+    )
 }

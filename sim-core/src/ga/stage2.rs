@@ -14,8 +14,9 @@
 //! survivors of generation g, P the population; alpha is not given in the paper: 0.3.
 use crate::brain::{chromosome_length, inputs, BrainGene, MAX_WEIGHT};
 use crate::development::develop;
+use crate::drag::DragForm;
 use crate::error::{check_range, InputError};
-use crate::follow::{placement, EvalContext, FollowReport, FollowSettings, Group, Placement};
+use crate::follow::{placement_in, EvalContext, FollowReport, FollowSettings, Group, Placement};
 use crate::ga::selection::{roulette, tournament};
 use crate::ga::vector::{crossover_points, mutate_weights};
 use crate::genotype::Genotype;
@@ -48,6 +49,13 @@ pub struct TrainSettings {
     pub mutation_sigma: f32,
     /// Spread of random weights.
     pub init_sigma: f32,
+    /// Equation 11's weights of the distance to the path, the speed along it and the
+    /// acceleration towards the target (Table 1: 0.1, 2.0, 1.0).
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    /// The hemisphere torque of equations 6 to 8 the runs use.
+    pub drag_form: DragForm,
 }
 
 impl Default for TrainSettings {
@@ -70,6 +78,10 @@ impl Default for TrainSettings {
             mutation_count: 3.0,
             mutation_sigma: 0.3,
             init_sigma: 0.3,
+            k1: crate::follow::K1,
+            k2: crate::follow::K2,
+            k3: crate::follow::K3,
+            drag_form: DragForm::Consistent,
         }
     }
 }
@@ -96,9 +108,29 @@ impl TrainSettings {
         check_range("mutation_count", self.mutation_count, (0.0, 1000.0))?;
         check_range("mutation_sigma", self.mutation_sigma, (0.0, 100.0))?;
         check_range("init_sigma", self.init_sigma, (0.0, 100.0))?;
+        for (name, k) in [("k1", self.k1), ("k2", self.k2), ("k3", self.k3)] {
+            if !k.is_finite() {
+                return Err(InputError::new(name, format!("{k} is not a finite number")));
+            }
+            if !(0.0..=K_MAX).contains(&k) {
+                return Err(InputError::new(
+                    name,
+                    format!("{k} is out of range [0, {K_MAX}]"),
+                ));
+            }
+        }
+        if self.k1 == 0.0 && self.k2 == 0.0 && self.k3 == 0.0 {
+            return Err(InputError::new(
+                "k1",
+                "k1, k2 and k3 are all 0: equation 11 would score every brain the same",
+            ));
+        }
         Ok(())
     }
 }
+
+/// The largest weight equation 11 accepts (the paper's are 0.1 to 2).
+pub const K_MAX: f64 = 100.0;
 
 /// Equation 13.
 pub fn checktime(full_steps: u32, alpha: f32, survivors: usize, population: usize) -> u32 {
@@ -170,7 +202,7 @@ impl Stage2 {
         let dofs = ph.dofs();
         let hidden = ((inputs(dofs) as f32 * settings.hidden_factor).round() as usize).max(1);
         let len = chromosome_length(dofs, hidden);
-        let placement = placement(&creature, path, settings.dt);
+        let placement = placement_in(&creature, path, settings.dt, settings.drag_form);
         let population = (0..settings.population)
             .map(|i| {
                 if i == 0 {
@@ -223,6 +255,8 @@ impl Stage2 {
             check_until: self.checktime,
             abort: true,
             stop_at_end: false,
+            k: [self.settings.k1, self.settings.k2, self.settings.k3],
+            drag_form: self.settings.drag_form,
         }
     }
 
@@ -236,8 +270,12 @@ impl Stage2 {
     /// Also trains on `paths` (each brain is scored on all of them).
     pub fn with_extra_paths(mut self, paths: &[Path]) -> Stage2 {
         for p in paths {
-            self.extra_placements
-                .push(placement(&self.creature, p, self.settings.dt));
+            self.extra_placements.push(placement_in(
+                &self.creature,
+                p,
+                self.settings.dt,
+                self.settings.drag_form,
+            ));
             self.extra_paths
                 .push(p.points.iter().map(|x| x.to_array()).collect());
         }

@@ -1,6 +1,7 @@
 // The live fitness chart: best and mean fitness per generation, drawn by uPlot.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import { addCsvExport } from './export';
 import type { HistoryPoint } from './store';
 
 const BEST = '#ffd34d';
@@ -18,6 +19,9 @@ export class FitnessChart {
   readonly #container: HTMLElement;
   readonly #observer: ResizeObserver | null;
   #points = 0;
+  #history: readonly HistoryPoint[] = [];
+  /** Figure 11 (left): the chart's data as CSV, one row a generation. */
+  readonly #csv: { refresh(): void };
 
   constructor(container: HTMLElement) {
     this.#container = container;
@@ -38,6 +42,7 @@ export class FitnessChart {
       [[], [], []],
       container,
     );
+    this.#csv = addCsvExport(container, ['generation', 'best', 'mean'], () => this.#history.map((h) => [h.generation, h.best, h.mean]), 'evoswim-stage1-fitness.csv', 'fitness-csv');
     this.#observer = typeof ResizeObserver === 'function' ? new ResizeObserver(() => this.#resize()) : null;
     this.#observer?.observe(container);
   }
@@ -50,6 +55,8 @@ export class FitnessChart {
   /** Draws the whole history (it is small: one point a generation). */
   setHistory(history: readonly HistoryPoint[]): void {
     this.#points = history.length;
+    this.#history = [...history];
+    this.#csv.refresh();
     this.#plot.setData([history.map((h) => h.generation), history.map((h) => h.best), history.map((h) => h.mean)]);
   }
 

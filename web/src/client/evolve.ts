@@ -3,7 +3,7 @@
 // Every snapshot the coordinator sends (each generation, a pause, the end) is
 // saved to IndexedDB, so a reload offers to resume; the best creature so far is
 // handed to the page to swim in the scene.
-import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromCoordinator, type ToCoordinator } from '../shared/protocol';
+import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromCoordinator, type ToCoordinator, type PoolFault, type MemoryFigures } from '../shared/protocol';
 import { FitnessChart } from './chart';
 import { startPageWorker } from './page-worker';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
@@ -16,6 +16,8 @@ export interface PanelHost {
   showChampion(genome: string, note: string): void;
   /** The `workers` figure. */
   setWorkers(n: number): void;
+  /** The settings panel's part of a new run's settings (rates, ranges, drag form; gui.ts). */
+  extraSettings?(): Partial<EvolveSettings>;
 }
 
 /** What the tests and the benchmark read (`window.__evoswim.evolution()`). */
@@ -37,6 +39,10 @@ export interface EvolutionView {
   resumable: boolean;
   /** Every generation so far: best and mean fitness, runs simulated. */
   history: HistoryPoint[];
+  /** Wasm memory of the coordinator and each pool worker at the last snapshot (bytes), or null. */
+  memory: MemoryFigures | null;
+  /** The best genome so far (JSON with provenance), or null. */
+  champion: string | null;
 }
 
 /** A new best creature replaces the one swimming at most this often while a run goes on. */
@@ -132,6 +138,8 @@ export class EvolvePanel {
       chartPoints: 0,
       resumable: false,
       history: [],
+      memory: null,
+      champion: null,
     };
     host.setWorkers(this.#workers);
     this.#chart = new FitnessChart(this.#ui.chart);
@@ -177,7 +185,7 @@ export class EvolvePanel {
 
   view(): EvolutionView {
     const end = this.#endedAt ?? performance.now();
-    return { ...this.#view, seconds: this.#startedAt ? (end - this.#startedAt) / 1000 : 0, chartPoints: this.#chart.points, resumable: this.#offered !== null && !this.#offered.done, history: [...this.#history] };
+    return { ...this.#view, seconds: this.#startedAt ? (end - this.#startedAt) / 1000 : 0, chartPoints: this.#chart.points, resumable: this.#offered !== null && !this.#offered.done, history: [...this.#history], champion: this.#champion };
   }
 
   /** `base` with the settings the URL names (the URL wins over a saved run's). */
@@ -248,7 +256,7 @@ export class EvolvePanel {
     this.#settings = settings;
     this.#reset(settings.generations);
     this.#startedAt = performance.now();
-    this.#send({ type: 'evolve-start', settings, workers: this.#workers });
+    this.#send({ type: 'evolve-start', settings: { ...settings, ...this.#host.extraSettings?.() }, workers: this.#workers });
   }
 
   #resume(): void {
@@ -300,6 +308,11 @@ export class EvolvePanel {
     else if (phase === 'paused' || phase === 'pausing') this.#send({ type: 'evolve-continue' });
   }
 
+  /** A test's hook: pool worker `worker` dies or hangs on its next batch. */
+  fault(worker: number, fault: PoolFault): void {
+    if (this.#coordinator) this.#send({ type: 'pool-fault', worker, fault });
+  }
+
   #send(msg: ToCoordinator): void {
     const worker = this.#coordinator ?? this.#makeCoordinator();
     if (worker) worker.postMessage(msg);
@@ -333,6 +346,7 @@ export class EvolvePanel {
         this.#view.generations = msg.generations;
         this.#view.workers = msg.workers;
         this.#history = parseHistory(msg.history);
+        this.#view.memory = msg.memory ?? null;
         this.#view.evaluations = this.#history.reduce((n, h) => n + h.evaluated, 0);
         this.#chart.setHistory(this.#history);
         const best = msg.championEvaluation ? (JSON.parse(msg.championEvaluation) as { fitness: number }).fitness : null;

@@ -2,10 +2,15 @@
 // draws it. The page owns the clock: once per animation frame it asks the worker
 // for the steps owed (one request in flight at a time) and draws the poses,
 // interpolated between the last two states.
-import { assertNever, errorText, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
+import { assertNever, errorText, type FromWorker, type PoolFault, type ToWorker, type Vec3 } from '../shared/protocol';
+import { Classroom, type ClassroomView } from './classroom';
 import { FixedStepClock } from './clock';
 import { EvolvePanel, type EvolutionView } from './evolve';
+import { initExplain } from './explain';
+import { GenomePanel, type Shown } from './genome-panel';
+import { SettingsPanel, type SettingsView } from './gui';
 import { PathEditor } from './path-editor';
+import { bindPlaybackControls, drive, Playback } from './playback';
 import { SwimScene } from './scene';
 import { settingsFromQuery, workerCount } from './settings';
 import { TrainPanel, type TrainingView } from './train';
@@ -42,6 +47,22 @@ declare global {
       path(): number[][];
       /** Where stage-2 training stands. */
       training(): TrainingView;
+      /** Playback (playback.ts): the speed, a multiple of real time, and whether paused. */
+      playback(): { speed: number; paused: boolean };
+      /** Drives `frames` animation frames of `seconds` each through playback at its speed, as if playing; resolves to the steps the worker took. */
+      drive(frames: number, seconds: number): Promise<number>;
+      /** The classroom's overlays, signal plot and figures (classroom.ts). */
+      classroom(): ClassroomView;
+      /** Makes pool worker `worker` of a stage's run die or hang on its next batch (the recovery tests). */
+      fault(stage: 'evolve' | 'train', worker: number, fault: PoolFault): void;
+      /** The creature shown and the page's unrounded figures of it (steps, distance, fitness as `evoswim swim` computes them). */
+      measured(): Shown;
+      /** The id of the gallery item shown, or null. */
+      gallery(): string | null;
+      /** The camera's position, [x, y, z]. */
+      camera(): number[];
+      /** The settings panel (gui.ts): its values and the core's objection to them, if any. */
+      settings(): SettingsView;
     };
   }
 }
@@ -81,6 +102,8 @@ function showError(message: string): void {
 
 const scene = new SwimScene(ui.canvas);
 const clock = new FixedStepClock(DT, MAX_STEPS_PER_FRAME);
+/** Pause, single steps, slow motion and fast forward: how many fixed steps each frame asks for (playback.ts). */
+const playback = new Playback(clock);
 const worker = new Worker(new URL('../worker/sim.worker.ts', import.meta.url), { type: 'module', name: 'sim' });
 
 const state = {
@@ -90,6 +113,8 @@ const state = {
   loading: true,
   /** Whether the reference is being loaded (a failure then falls back to a random creature). */
   loadingReference: false,
+  /** The shipped file being loaded (named when it fails). */
+  shippedFile: REFERENCE as string,
   /** An evolved champion is shown: the reference, fetched late, does not replace it. */
   showingChampion: false,
   inFlight: false,
@@ -112,8 +137,23 @@ function send(msg: ToWorker): void {
   worker.postMessage(msg);
 }
 
+// The settings panel (lil-gui): its values go into every run, and its drag form into the water of the creature shown.
+const settingsPanel = new SettingsPanel(element('settings'), {
+  showError,
+  currentError: () => (ui.error.hidden ? '' : (ui.error.textContent ?? '')),
+  seedInput: element<HTMLInputElement>('evolve-seed'),
+  dragChanged: () => {
+    if (state.genome === null || state.loading) return;
+    if (state.mode === 'follow' && state.followGenome !== null) followPath(state.followGenome, state.followNote);
+    else beginLoad({ type: 'load', genome: state.genome, dt: DT });
+  },
+});
+initExplain(element<HTMLButtonElement>('explain-toggle'), element('explain'));
+
 function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' | 'follow' }): void {
   state.mode = msg.type === 'follow' ? 'follow' : 'swim';
+  // The path is drawn while following it or editing it, not over a straight swimmer.
+  scene.setPathShown(msg.type === 'follow');
   if (msg.type !== 'follow') state.followGenome = null;
   state.target = null;
   scene.setTarget(null);
@@ -122,9 +162,9 @@ function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' | 'follow' }):
   state.inFlight = false;
   state.blewUp = false;
   state.steps = 0;
-  clock.reset();
+  playback.reset();
   ui.status.textContent = '';
-  send(msg);
+  send({ ...msg, drag: settingsPanel.dragForm() });
 }
 
 function loadRandom(reason: string): void {
@@ -147,8 +187,27 @@ async function loadReference(): Promise<void> {
   }
   if (state.showingChampion) return;
   ui.note.textContent = `Reference creature (${REFERENCE}).`;
+  state.shippedFile = REFERENCE;
   state.loadingReference = true;
   beginLoad({ type: 'load', genome: text, dt: DT });
+}
+
+/** A shipped creature (the gallery's), swimming straight; `initial`: not over one chosen meanwhile. */
+function showShipped(genome: string, file: string, note: string, initial: boolean): void {
+  if (initial && state.showingChampion) return;
+  if (!initial) state.showingChampion = true; // chosen: nothing fetched late replaces it
+  ui.note.textContent = note;
+  state.shippedFile = file;
+  state.loadingReference = true; // a failed load names the file and swims a random creature
+  beginLoad({ type: 'load', genome, dt: DT });
+}
+
+/** A genome from a file or a link, already checked by the schema and the wasm core, swimming straight. */
+function showGenome(genome: string, note: string): void {
+  state.showingChampion = true;
+  state.loadingReference = false;
+  ui.note.textContent = note;
+  beginLoad({ type: 'load', genome, dt: DT });
 }
 
 function updateHud(time: number, steps: number, distance: number, fitness: number): void {
@@ -170,6 +229,7 @@ function onMessage(msg: FromWorker): void {
       scene.setCreature(msg.shapes, msg.centralBody, msg.poses, msg.com);
       state.target = msg.target ? [...msg.target] : null;
       scene.setTarget(msg.target);
+      classroom.loaded(msg, state.mode === 'follow' ? editor.model.points : null);
       ui.bodyParts.textContent = String(msg.bodyParts);
       updateHud(0, 0, 0, 0);
       ui.pause.disabled = false;
@@ -187,6 +247,8 @@ function onMessage(msg: FromWorker): void {
         scene.setTarget(msg.target);
       }
       if (msg.trail) scene.addTrail(msg.trail);
+      classroom.poses(msg);
+      posesArrived();
       updateHud(msg.time, msg.steps, msg.distance, msg.fitness);
       if (msg.follow && !msg.blewUp) ui.status.textContent = `Following the path: ${fmt(100 * msg.follow.progress, 0)}% along, ${fmt(msg.follow.meanDmin, 2)} m from it on average.`;
       if (msg.blewUp && !state.blewUp) {
@@ -198,8 +260,8 @@ function onMessage(msg: FromWorker): void {
     case 'error':
       state.inFlight = false;
       if (state.loadingReference) {
-        showError(`${REFERENCE}: ${msg.message}`);
-        if (!state.showingChampion) loadRandom(`Could not load ${REFERENCE}`);
+        showError(`${state.shippedFile}: ${msg.message}`);
+        loadRandom(`Could not load ${state.shippedFile}`);
       } else {
         showError(msg.message);
         // A failed step: hold still rather than fail again every frame (Play retries).
@@ -220,6 +282,7 @@ worker.onmessageerror = () => showError('The simulation worker sent a message th
 
 function setRunning(running: boolean): void {
   state.running = running;
+  playback.setPaused(!running);
   ui.pause.textContent = running ? 'Pause' : 'Play';
   ui.pause.setAttribute('aria-pressed', String(!running));
 }
@@ -304,6 +367,8 @@ const editor = new PathEditor(scene, {
   },
 });
 
+// Working in the path editor shows the path being edited.
+for (const type of ['focusin', 'pointerdown', 'input', 'change']) document.getElementById('path-editor')?.addEventListener(type, () => scene.setPathShown(true));
 ui.followStart.addEventListener('click', () => void followChosen());
 ui.followCreature.addEventListener('change', () => {
   if (state.mode === 'follow') void followChosen();
@@ -322,21 +387,32 @@ function offerTrained(genome: string): void {
   if (state.mode === 'follow') state.followGenome = genome;
 }
 
+/** Asks the worker for `steps` fixed steps (with the overlay buffer while the classroom panel shows something that needs it). */
+function requestSteps(steps: number): void {
+  state.inFlight = true;
+  send({ type: 'frame', steps, ...(classroom.wantsOverlay ? { overlay: true } : {}) });
+}
+
+/** Set while a test drives frames (`__evoswim.drive`): the animation loop asks for no steps of its own. */
+let driving = false;
+let posesWaiter: (() => void) | null = null;
+function posesArrived(): void {
+  const w = posesWaiter;
+  posesWaiter = null;
+  w?.();
+}
+
 let last = performance.now();
 function animate(now: number): void {
   const seconds = (now - last) / 1000;
   last = now;
-  if (state.running && !state.loading && !state.blewUp) {
-    clock.tick(seconds);
-    if (!state.inFlight) {
-      const steps = clock.take();
-      if (steps > 0) {
-        state.inFlight = true;
-        send({ type: 'frame', steps });
-      }
-    }
+  const live = !state.loading && !state.blewUp;
+  playback.tick(seconds, live && !driving);
+  if (live && !driving && !state.inFlight) {
+    const steps = playback.take();
+    if (steps > 0) requestSteps(steps);
   }
-  scene.showPoses(state.prev, state.curr, state.blewUp ? 1 : clock.alpha());
+  scene.showPoses(state.prev, state.curr, state.blewUp ? 1 : playback.alpha());
   scene.follow(state.com, seconds);
   scene.render();
   requestAnimationFrame(animate);
@@ -357,11 +433,13 @@ const panel = new EvolvePanel({
     beginLoad({ type: 'load', genome, dt: DT });
   },
   setWorkers,
+  extraSettings: () => settingsPanel.evolveExtras(),
 });
 
 const training = new TrainPanel(
   {
     showError,
+    extraSettings: () => settingsPanel.trainExtras(),
     subject: async () => {
       const path = editor.pathJson();
       if (path === null) throw new Error(editor.model.problem() ?? 'the path cannot be followed');
@@ -372,10 +450,49 @@ const training = new TrainPanel(
       followPath(genome, note);
     },
     trained: offerTrained,
+    showPath: (path) => {
+      try {
+        editor.loadJson(path);
+      } catch (e) {
+        showError(`The saved training's path: ${errorText(e)}`);
+      }
+    },
     setWorkers,
   },
   workerCount(settingsFromQuery(location.search).workers, navigator.hardwareConcurrency),
 );
+
+// The gallery, export, import, share links and the follow-camera toggle (genome-panel.ts).
+const genomes = new GenomePanel(
+  {
+    showError,
+    showShipped,
+    showGenome,
+    follow: (genome, note) => void followPath(genome, note),
+    fallback: () => void loadReference(),
+    mode: () => state.mode,
+    pathJson: () => editor.pathJson(),
+    pathName: () => editor.model.name,
+    drag: () => settingsPanel.dragForm(),
+  },
+  worker,
+  editor,
+  scene,
+  DT,
+);
+
+// The classroom: playback controls and shortcuts, and the "Look inside" panel.
+bindPlaybackControls(
+  playback,
+  { step: element('step'), slower: element('slower'), faster: element('faster'), speed: element('speed') },
+  () => setRunning(!state.running),
+);
+playback.onChange(() => {
+  if (state.running === playback.paused) setRunning(!playback.paused);
+});
+const classroom = new Classroom(element('classroom'), scene, () => {
+  if (!state.inFlight && !state.loading && !driving) requestSteps(0);
+});
 
 window.__evoswim = {
   steps: () => state.steps,
@@ -388,9 +505,34 @@ window.__evoswim = {
   trail: () => scene.trailDots,
   path: () => editor.model.points,
   training: () => training.view(),
+  fault: (stage, worker, fault) => (stage === 'evolve' ? panel.fault(worker, fault) : training.fault(worker, fault)),
+  measured: () => genomes.measured(),
+  gallery: () => genomes.gallery.current,
+  camera: () => scene.camera.position.toArray(),
+  settings: () => settingsPanel.view(),
+  playback: () => ({ speed: playback.speed, paused: playback.paused }),
+  drive: async (frames, seconds) => {
+    if (driving) throw new Error('already driving');
+    driving = true;
+    try {
+      // Let a request of the animation loop land first.
+      while (state.inFlight) await new Promise<void>((done) => (posesWaiter = done));
+      const start = state.steps;
+      await drive(playback, frames, seconds, (n) => {
+        const landed = new Promise<void>((done) => (posesWaiter = done));
+        requestSteps(n);
+        return landed;
+      });
+      return state.steps - start;
+    } finally {
+      driving = false;
+    }
+  },
+  classroom: () => classroom.view(),
 };
 
 void editor.loadPreset('s-curve');
 
-void loadReference();
+void genomes.start(); // a share link, else the gallery's creature (else the reference, else a random one)
 void panel.init();
+void training.init();

@@ -84,6 +84,31 @@ export class PathEditor {
     return true;
   }
 
+  /**
+   * Puts a path file's text (a resumed training's, or a shared link's) in the
+   * editor; throws a one-line reason for a bad one and keeps the current path.
+   */
+  loadJson(text: string): void {
+    ++this.#loads; // a preset still loading does not replace it
+    this.model.load(text);
+    this.#ui.preset.value = '';
+    this.#render();
+    this.#host.changed(true);
+  }
+
+  /**
+   * Puts path JSON text (already read from a shipped file or a share link) into
+   * the editor; throws one line if it is not a path. Does not tell the host
+   * (the caller starts whatever follows it), and drops a preset fetch in flight.
+   */
+  loadText(text: string): void {
+    this.model.load(text);
+    ++this.#loads;
+    const name = this.model.name;
+    this.#ui.preset.value = name !== null && (PRESETS as readonly string[]).includes(name) ? name : '';
+    this.#render();
+  }
+
   /** The path JSON, or null with the reason shown (and returned through `problem`). */
   pathJson(): string | null {
     return this.model.problem() === null ? this.model.toJson() : null;
@@ -163,7 +188,7 @@ export class PathEditor {
   }
 
   #down(e: PointerEvent): void {
-    if (e.button !== 0) return;
+    if (e.button !== 0 || !this.#scene.pathShown) return; // hidden handles are not there to grab
     const i = this.#scene.pickHandle(e.clientX, e.clientY);
     if (i < 0) return;
     e.preventDefault();

@@ -1,5 +1,9 @@
 // The three.js view: capsules in a water-like scene, the camera following the
-// creature's centre of mass. Knows nothing of the worker or of wasm.
+// creature's centre of mass (or not: `followCamera`). The water: a dome shaded
+// light toward the surface and dark toward the deep with a soft glow where the
+// sun is, fog at eye level, shafts of light from above, a seabed far below with
+// a grid, moving caustics and the creature's soft shadow, and drifting specks
+// ("marine snow") that show motion. Knows nothing of the worker or of wasm.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { Vec3 } from '../shared/protocol';
@@ -9,6 +13,7 @@ const FLOATS_PER_POSE = 7;
 const WATER_UP = new THREE.Color(0x7cc8e4);
 const WATER_LEVEL = new THREE.Color(0x1d6a93);
 const WATER_DOWN = new THREE.Color(0x041a2c);
+const SUN_GLOW = new THREE.Color(0xd8f4ff);
 const DOME_RADIUS = 300;
 const BODY = 0xd9773f;
 /** The central body is drawn brighter, as in the paper's Figure 10. */
@@ -22,6 +27,16 @@ const TRAIL = 0xffffff;
 /** At most this many centre-of-mass dots; the oldest go first. */
 const MAX_TRAIL = 4000;
 const GRID_SIZE = 120;
+/** The sun's direction (toward it): up and a little to one side, as the light comes. */
+const SUN_DIR = new THREE.Vector3(0.3, 1, 0.2).normalize();
+const SEABED = 0x0b3346;
+/** Marine snow fills a cube this wide around the view's target and wraps at its faces. */
+const SNOW_BOX = 40;
+const SNOW_COUNT = 1400;
+/** Light shafts around the target, and how far they reach. */
+const SHAFTS = 7;
+const SHAFT_AREA = 18;
+const SHAFT_HEIGHT = 34;
 
 export class SwimScene {
   readonly renderer: THREE.WebGLRenderer;
@@ -47,6 +62,17 @@ export class SwimScene {
   readonly #trail: THREE.Points;
   #trailCount = 0;
   readonly #raycaster = new THREE.Raycaster();
+  /** Whether the view keeps the creature in the middle as it swims (else the camera stays put). */
+  followCamera = true;
+  readonly #seabed: THREE.Mesh;
+  readonly #caustics: THREE.Mesh[] = [];
+  readonly #shadow: THREE.Mesh;
+  readonly #shafts = new THREE.Group();
+  readonly #snowBase: Float32Array;
+  #extent = 1;
+  #com = new THREE.Vector3();
+  #lastRender = performance.now();
+  #clockSeconds = 0;
 
   constructor(canvas: HTMLCanvasElement) {
     this.#canvas = canvas;
@@ -68,15 +94,53 @@ export class SwimScene {
     scene.fog = new THREE.FogExp2(WATER_LEVEL.getHex(), 0.03);
     this.#dome = waterDome();
     scene.add(this.#dome);
+    // Soft light: sky above, deep water below, the sun from above, a cool rim from behind.
     scene.add(new THREE.HemisphereLight(0xcdeeff, 0x0a2638, 1.6));
     const sun = new THREE.DirectionalLight(0xfff4dd, 2.2);
-    sun.position.set(3, 10, 2);
+    sun.position.copy(SUN_DIR).multiplyScalar(10);
     scene.add(sun);
+    const rim = new THREE.DirectionalLight(0x6fc9ff, 0.7);
+    rim.position.set(-4, -2, -6);
+    scene.add(rim);
+
+    this.#seabed = new THREE.Mesh(new THREE.PlaneGeometry(2 * DOME_RADIUS, 2 * DOME_RADIUS), new THREE.MeshLambertMaterial({ color: SEABED }));
+    this.#seabed.rotation.x = -Math.PI / 2;
+    this.#seabed.name = 'seabed';
+    scene.add(this.#seabed);
+    const causticMap = causticTexture();
+    for (const [scale, opacity] of [
+      [7, 0.16],
+      [11, 0.11],
+    ] as const) {
+      const map = causticMap.clone();
+      map.repeat.set(GRID_SIZE / scale, GRID_SIZE / scale);
+      map.needsUpdate = true;
+      // The pattern is the alpha of a pale colour (normal blending), so the fog fades it with the floor.
+      const layer = new THREE.Mesh(
+        new THREE.PlaneGeometry(GRID_SIZE, GRID_SIZE),
+        new THREE.MeshBasicMaterial({ alphaMap: map, color: 0xa8ecff, transparent: true, opacity, depthWrite: false }),
+      );
+      layer.rotation.x = -Math.PI / 2;
+      layer.name = 'caustics';
+      this.#caustics.push(layer);
+      scene.add(layer);
+    }
+    this.#shadow = new THREE.Mesh(
+      new THREE.CircleGeometry(1, 32),
+      new THREE.MeshBasicMaterial({ map: shadowTexture(), color: 0x000000, transparent: true, opacity: 0.5, depthWrite: false }),
+    );
+    this.#shadow.rotation.x = -Math.PI / 2;
+    this.#shadow.name = 'shadow';
+    scene.add(this.#shadow);
 
     this.#grid = seabedGrid(GRID_SIZE, GRID_CELL);
     scene.add(this.#grid);
 
-    this.#snow = marineSnow();
+    lightShafts(this.#shafts);
+    scene.add(this.#shafts);
+
+    this.#snow = marineSnow(SNOW_COUNT, SNOW_BOX);
+    this.#snowBase = Float32Array.from((this.#snow.geometry.getAttribute('position') as THREE.BufferAttribute).array as Float32Array);
     scene.add(this.#snow);
     scene.add(this.#creature);
     scene.add(this.#path);
@@ -98,6 +162,15 @@ export class SwimScene {
   }
 
   /** Draws the path as a line with a handle (sphere) per point; `selected` is highlighted. */
+  /** Shows or hides the path and its handles (hidden while swimming straight, so they do not hide the creature). */
+  setPathShown(shown: boolean): void {
+    this.#path.visible = shown;
+  }
+
+  get pathShown(): boolean {
+    return this.#path.visible;
+  }
+
   setPath(points: readonly Vec3[], selected: number): void {
     if (this.#pathLine) {
       this.#pathLine.geometry.dispose();
@@ -164,7 +237,7 @@ export class SwimScene {
   /** The target point while following a path (null hides the marker). */
   setTarget(target: ArrayLike<number> | null): void {
     const ok = target !== null && target.length === 3 && Number.isFinite(target[0]) && Number.isFinite(target[1]) && Number.isFinite(target[2]);
-    this.#targetMarker.visible = ok;
+    this.#targetMarker.visible = ok && this.showTarget;
     if (ok) this.#targetMarker.position.set(target[0] ?? 0, target[1] ?? 0, target[2] ?? 0);
   }
 
@@ -195,6 +268,28 @@ export class SwimScene {
     return this.#trailCount;
   }
 
+  /** Whether the target marker is drawn while following (a classroom toggle; takes effect at the next `setTarget`). */
+  showTarget = true;
+
+  /** Shows or hides the centre-of-mass dots (a classroom toggle); they are kept either way. */
+  set trailShown(shown: boolean) {
+    this.#trail.visible = shown;
+  }
+
+  get trailShown(): boolean {
+    return this.#trail.visible;
+  }
+
+  /** Adds an object of another module (overlays.ts, figures.ts) to the scene. */
+  add(object: THREE.Object3D): void {
+    this.#scene.add(object);
+  }
+
+  /** The three.js scene, for a render with another camera (figures.ts). */
+  get three(): THREE.Scene {
+    return this.#scene;
+  }
+
   #ray(clientX: number, clientY: number): boolean {
     const rect = this.#canvas.getBoundingClientRect();
     if (rect.width === 0 || rect.height === 0) return false;
@@ -212,18 +307,19 @@ export class SwimScene {
     for (let i = 0; i < parts; i++) {
       const radius = shapes[2 * i] ?? 0.1;
       const length = shapes[2 * i + 1] ?? 0.2;
-      const geometry = new THREE.CapsuleGeometry(radius, length, 6, 16);
+      const geometry = new THREE.CapsuleGeometry(radius, length, 8, 20);
       // three's capsule runs along Y; ours run along their local Z.
       geometry.rotateX(Math.PI / 2);
       const central = i === centralBody;
       const material = new THREE.MeshStandardMaterial({
         color: central ? CENTRAL : BODY,
         emissive: central ? 0x4a3300 : 0x1a0800,
-        roughness: 0.5,
+        roughness: 0.45,
         metalness: 0.05,
       });
       const mesh = new THREE.Mesh(geometry, material);
       mesh.name = central ? `part ${i} (central)` : `part ${i}`;
+      if (central) mesh.add(outline(radius, length));
       this.#parts.push(mesh);
       this.#creature.add(mesh);
       const x = (poses[FLOATS_PER_POSE * i] ?? 0) - com[0];
@@ -233,14 +329,16 @@ export class SwimScene {
     }
     this.showPoses(poses, poses, 1);
 
-    // Frame the whole body from above and to the side; the grid lies well below.
+    // Frame the whole body from a little above and to the side: the seabed lies well below, the fog and the light beyond.
     const distance = Math.max(3, 4.5 * extent);
     this.#target.set(com[0], com[1], com[2]);
     this.controls.target.copy(this.#target);
-    this.camera.position.set(com[0] + 0.55 * distance, com[1] + 0.45 * distance, com[2] + 0.7 * distance);
+    this.camera.position.set(com[0] + 0.6 * distance, com[1] + 0.28 * distance, com[2] + 0.75 * distance);
     this.#gridDepth = com[1] - Math.max(6, 3 * extent);
+    this.#extent = extent;
+    this.#com.set(com[0], com[1], com[2]);
     this.#placeGrid();
-    this.#snow.position.set(com[0], com[1], com[2]);
+    this.#placeShadow();
     this.controls.update();
   }
 
@@ -262,6 +360,9 @@ export class SwimScene {
   /** Eases the orbit target (and the camera with it) toward the centre of mass. */
   follow(com: Vec3, seconds: number): void {
     if (!com.every(Number.isFinite)) return;
+    this.#com.set(com[0], com[1], com[2]);
+    this.#placeShadow();
+    if (!this.followCamera) return;
     const k = 1 - Math.exp(-4 * Math.min(Math.max(seconds, 0), 0.5));
     this.#target.set(com[0], com[1], com[2]);
     this.#move.subVectors(this.#target, this.controls.target).multiplyScalar(k);
@@ -271,10 +372,44 @@ export class SwimScene {
   }
 
   render(): void {
+    const now = performance.now();
+    const dt = Math.min(0.25, Math.max(0, (now - this.#lastRender) / 1000));
+    this.#lastRender = now;
+    this.#clockSeconds += dt;
     this.#resize();
     this.controls.update();
     this.#dome.position.copy(this.camera.position);
+    this.#animateWater(this.#clockSeconds);
     this.renderer.render(this.#scene, this.camera);
+  }
+
+  /** Caustics drift over the seabed, shafts stay around the view, the snow drifts and wraps around it. */
+  #animateWater(t: number): void {
+    const target = this.controls.target;
+    this.#caustics.forEach((layer, i) => {
+      const map = (layer.material as THREE.MeshBasicMaterial).alphaMap;
+      if (map) map.offset.set(0.013 * t * (i ? -0.7 : 1), 0.009 * t * (i ? 1.1 : 1));
+    });
+    this.#shafts.position.set(target.x, this.#gridDepth, target.z);
+    this.#shafts.children.forEach((shaft, i) => {
+      const m = (shaft as THREE.Mesh).material as THREE.MeshBasicMaterial;
+      m.opacity = 0.022 + 0.012 * Math.sin(0.4 * t + 1.7 * i);
+    });
+    const attr = this.#snow.geometry.getAttribute('position') as THREE.BufferAttribute;
+    const out = attr.array as Float32Array;
+    const base = this.#snowBase;
+    const half = SNOW_BOX / 2;
+    const c = [target.x, target.y, target.z];
+    for (let i = 0; i < base.length; i += 3) {
+      // A slow fall and sway, then wrapped into the box around the target.
+      const drift = [0.05 * Math.sin(0.1 * t + i), -0.06 * t, 0.05 * Math.cos(0.13 * t + i)];
+      for (let k = 0; k < 3; k++) {
+        const ck = c[k] ?? 0;
+        const p = (base[i + k] ?? 0) + (drift[k] ?? 0) - ck + half;
+        out[i + k] = ck - half + (((p % SNOW_BOX) + SNOW_BOX) % SNOW_BOX);
+      }
+    }
+    attr.needsUpdate = true;
   }
 
   dispose(): void {
@@ -283,16 +418,34 @@ export class SwimScene {
     this.renderer.dispose();
   }
 
-  /** The grid follows the target by whole cells, so it looks endless and never slides. */
+  /** The grid follows the target by whole cells, so it looks endless and never slides; the seabed and its caustics with it. */
   #placeGrid(): void {
     const t = this.controls.target;
-    this.#grid.position.set(Math.round(t.x / GRID_CELL) * GRID_CELL, this.#gridDepth, Math.round(t.z / GRID_CELL) * GRID_CELL);
+    const x = Math.round(t.x / GRID_CELL) * GRID_CELL;
+    const z = Math.round(t.z / GRID_CELL) * GRID_CELL;
+    this.#grid.position.set(x, this.#gridDepth, z);
+    this.#seabed.position.set(x, this.#gridDepth - 0.02, z);
+    this.#caustics.forEach((layer, i) => layer.position.set(x, this.#gridDepth - 0.01 + 0.002 * i, z));
+  }
+
+  /** The creature's soft shadow on the seabed, straight below it: smaller and darker the nearer it swims to the floor. */
+  #placeShadow(): void {
+    const c = this.#com;
+    const height = Math.max(0, c.y - this.#gridDepth);
+    const size = this.#extent * (1 + 0.04 * height);
+    this.#shadow.position.set(c.x, this.#gridDepth + 0.01, c.z);
+    this.#shadow.scale.set(size, size, 1);
+    (this.#shadow.material as THREE.MeshBasicMaterial).opacity = 0.55 / (1 + 0.08 * height);
   }
 
   #clearCreature(): void {
     for (const mesh of this.#parts) {
-      mesh.geometry.dispose();
-      (mesh.material as THREE.Material).dispose();
+      mesh.traverse((o) => {
+        if (o instanceof THREE.Mesh) {
+          o.geometry.dispose();
+          (o.material as THREE.Material).dispose();
+        }
+      });
       this.#creature.remove(mesh);
     }
     this.#parts = [];
@@ -312,14 +465,19 @@ export class SwimScene {
 
 /** A sphere around the camera, light toward the surface, dark toward the deep. */
 function waterDome(): THREE.Mesh {
-  const geometry = new THREE.SphereGeometry(DOME_RADIUS, 48, 24);
+  const geometry = new THREE.SphereGeometry(DOME_RADIUS, 64, 32);
   const position = geometry.getAttribute('position');
   const colours = new Float32Array(3 * position.count);
   const c = new THREE.Color();
+  const dir = new THREE.Vector3();
   for (let i = 0; i < position.count; i++) {
     const up = position.getY(i) / DOME_RADIUS; // -1 (down) to 1 (up)
     if (up >= 0) c.lerpColors(WATER_LEVEL, WATER_UP, Math.pow(up, 0.7));
     else c.lerpColors(WATER_LEVEL, WATER_DOWN, Math.pow(-up, 0.6));
+    // The sun seen through the water: a wide, soft glow, no disc.
+    dir.set(position.getX(i), position.getY(i), position.getZ(i)).normalize();
+    const glow = Math.pow(Math.max(0, dir.dot(SUN_DIR)), 12);
+    c.lerp(SUN_GLOW, 0.55 * glow);
     c.toArray(colours, 3 * i);
   }
   geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
@@ -360,18 +518,124 @@ function seabedGrid(size: number, cell: number): THREE.LineSegments {
   return new THREE.LineSegments(geometry, material);
 }
 
-/** Drifting specks that show motion against the water; a fixed pseudo-random cloud. */
-function marineSnow(): THREE.Points {
-  const count = 1200;
+/** Drifting specks that show motion against the water: a fixed pseudo-random cloud in a box `size` wide. */
+function marineSnow(count: number, size: number): THREE.Points {
   const positions = new Float32Array(3 * count);
   let seed = 12345;
   const rand = () => {
     seed = (seed * 1664525 + 1013904223) >>> 0;
     return seed / 2 ** 32;
   };
-  for (let i = 0; i < positions.length; i++) positions[i] = (rand() - 0.5) * 60;
+  for (let i = 0; i < positions.length; i++) positions[i] = (rand() - 0.5) * size;
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   const material = new THREE.PointsMaterial({ color: 0xcfefff, size: 0.05, transparent: true, opacity: 0.7, depthWrite: false });
-  return new THREE.Points(geometry, material);
+  const points = new THREE.Points(geometry, material);
+  // It is kept around the view every frame, so its bounds never hold.
+  points.frustumCulled = false;
+  return points;
+}
+
+/** A tileable pattern of bright, wobbly lines, like light focused by surface waves on the seabed. */
+function causticTexture(): THREE.Texture {
+  const n = 128;
+  const data = new Uint8Array(4 * n * n);
+  const tau = 2 * Math.PI;
+  for (let y = 0; y < n; y++) {
+    for (let x = 0; x < n; x++) {
+      const u = (x / n) * tau;
+      const v = (y / n) * tau;
+      // Integer frequencies keep the pattern seamless across the tile's edges.
+      const a = Math.sin(2 * u + 1.3 * Math.sin(3 * v)) + Math.sin(3 * v + 1.1 * Math.sin(2 * u + v));
+      const b = Math.sin(u - 2 * v + 0.9 * Math.sin(u + 2 * v));
+      const line = Math.pow(1 - Math.min(1, Math.abs(a + b) / 1.4), 4);
+      const k = 4 * (y * n + x);
+      const level = Math.round(255 * line);
+      data[k] = level;
+      data[k + 1] = level;
+      data[k + 2] = level;
+      data[k + 3] = 255;
+    }
+  }
+  const texture = new THREE.DataTexture(data, n, n, THREE.RGBAFormat);
+  texture.wrapS = THREE.RepeatWrapping;
+  texture.wrapT = THREE.RepeatWrapping;
+  texture.magFilter = THREE.LinearFilter;
+  texture.minFilter = THREE.LinearMipmapLinearFilter;
+  texture.generateMipmaps = true;
+  texture.needsUpdate = true;
+  return texture;
+}
+
+/** A radial falloff, opaque in the middle and clear at the rim: the alpha of a soft shadow. */
+function shadowTexture(): THREE.Texture {
+  const n = 64;
+  const data = new Uint8Array(4 * n * n);
+  for (let y = 0; y < n; y++) {
+    for (let x = 0; x < n; x++) {
+      const r = Math.hypot(x + 0.5 - n / 2, y + 0.5 - n / 2) / (n / 2);
+      const a = Math.max(0, 1 - r);
+      const k = 4 * (y * n + x);
+      data[k] = 255;
+      data[k + 1] = 255;
+      data[k + 2] = 255;
+      data[k + 3] = Math.round(255 * a * a * (3 - 2 * a));
+    }
+  }
+  const texture = new THREE.DataTexture(data, n, n, THREE.RGBAFormat);
+  texture.magFilter = THREE.LinearFilter;
+  texture.needsUpdate = true;
+  return texture;
+}
+
+/** Pale, see-through cones from the surface, leaning away from the sun and fading toward the floor. */
+function lightShafts(group: THREE.Group): void {
+  const n = 64;
+  const data = new Uint8Array(4 * n);
+  for (let i = 0; i < n; i++) {
+    const v = i / (n - 1); // 0 at the bottom, 1 at the top
+    const a = Math.pow(v, 1.6) * Math.min(1, (1 - v) * 8);
+    data.set([255, 255, 255, Math.round(255 * a)], 4 * i);
+  }
+  const fade = new THREE.DataTexture(data, 1, n, THREE.RGBAFormat);
+  fade.magFilter = THREE.LinearFilter;
+  fade.needsUpdate = true;
+  let seed = 777;
+  const rand = () => {
+    seed = (seed * 1664525 + 1013904223) >>> 0;
+    return seed / 2 ** 32;
+  };
+  const lean = Math.atan2(Math.hypot(SUN_DIR.x, SUN_DIR.z), SUN_DIR.y);
+  for (let i = 0; i < SHAFTS; i++) {
+    const top = 0.8 + 1.4 * rand();
+    const geometry = new THREE.CylinderGeometry(top, top * 0.5, SHAFT_HEIGHT, 20, 1, true);
+    geometry.translate(0, SHAFT_HEIGHT / 2, 0);
+    const material = new THREE.MeshBasicMaterial({
+      color: 0xbfeaff,
+      alphaMap: fade,
+      transparent: true,
+      opacity: 0.025,
+      blending: THREE.AdditiveBlending,
+      depthWrite: false,
+      side: THREE.DoubleSide,
+      fog: false,
+    });
+    const shaft = new THREE.Mesh(geometry, material);
+    shaft.position.set((rand() - 0.5) * 2 * SHAFT_AREA, 0, (rand() - 0.5) * 2 * SHAFT_AREA);
+    // Lean the top toward the sun, as light comes down along it.
+    shaft.rotation.set(lean * (SUN_DIR.z / Math.hypot(SUN_DIR.x, SUN_DIR.z)), 0, -lean * (SUN_DIR.x / Math.hypot(SUN_DIR.x, SUN_DIR.z)));
+    shaft.name = 'light shaft';
+    group.add(shaft);
+  }
+}
+
+/** A pale shell just outside a capsule (drawn from inside: an outline), marking the central body. */
+function outline(radius: number, length: number): THREE.Mesh {
+  const pad = Math.max(0.012, 0.14 * radius);
+  const geometry = new THREE.CapsuleGeometry(radius + pad, length, 8, 20);
+  geometry.rotateX(Math.PI / 2);
+  const material = new THREE.MeshBasicMaterial({ color: 0xfff6c8, side: THREE.BackSide, transparent: true, opacity: 0.85 });
+  const shell = new THREE.Mesh(geometry, material);
+  shell.name = 'central body outline';
+  return shell;
 }

@@ -1,7 +1,10 @@
-// Where a stage-1 run is kept between visits: one record in IndexedDB, written
-// after every generation and on pause, read back on load to offer a resume.
-// `parseSavedRun` checks a record before the page trusts it (tests/web).
-import type { EvolveSettings } from '../shared/protocol';
+// Where a run is kept between visits: one record per stage in IndexedDB,
+// written after every generation (and on pause), read back on load to offer a
+// resume. Each write is one IndexedDB transaction, so a tab that crashes
+// between generations leaves the last finished generation's record whole.
+// `parseSavedRun` and `parseSavedTraining` check a record before the page
+// trusts it (tests/web).
+import type { EvolveSettings, TrainSettings } from '../shared/protocol';
 
 export const RUN_FORMAT = 'evoswim-run';
 export const RUN_VERSION = 1;
@@ -107,18 +110,99 @@ export function parseSavedRun(value: unknown): SavedRun {
   };
 }
 
-/** The one saved run. */
-export interface RunStore {
-  /** The record as stored (check it with `parseSavedRun`), or undefined. */
+export const TRAINING_FORMAT = 'evoswim-training';
+export const TRAINING_VERSION = 1;
+
+/** A stage-2 run as saved. */
+export interface SavedTraining {
+  format: typeof TRAINING_FORMAT;
+  version: typeof TRAINING_VERSION;
+  settings: TrainSettings;
+  /** `Training.state_json()`: the creature, the path and the population, everything needed to go on. */
+  state: string;
+  generation: number;
+  generations: number;
+  done: boolean;
+  /** `history_json()`, for the chart. */
+  history: string;
+  /** The creature with the best brain so far, or null. */
+  champion: string | null;
+  /** The creature trained (genome JSON) and what the page called it. */
+  genome: string;
+  name: string;
+  /** The path trained on (path JSON). */
+  path: string;
+  savedAt: string;
+}
+
+/** Checks a stage-2 record read from IndexedDB; throws one line naming the first bad field. */
+export function parseSavedTraining(value: unknown): SavedTraining {
+  const failT = (field: string, message: string): never => {
+    throw new Error(`saved training: ${field}: ${message}`);
+  };
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) failT('record', 'is not an object');
+  const r = value as Record<string, unknown>;
+  if (r.format !== TRAINING_FORMAT) failT('format', `${JSON.stringify(r.format)} is not "${TRAINING_FORMAT}"`);
+  if (r.version !== TRAINING_VERSION) failT('version', `${JSON.stringify(r.version)} is not ${TRAINING_VERSION}`);
+  if (typeof r.settings !== 'object' || r.settings === null || Array.isArray(r.settings)) failT('settings', 'is not an object');
+  const s = r.settings as Record<string, unknown>;
+  const whole = (v: unknown, field: string, min: number): number => {
+    if (typeof v !== 'number' || !Number.isSafeInteger(v) || v < min) failT(field, `${JSON.stringify(v)} is not a whole number >= ${min}`);
+    return v as number;
+  };
+  const settings = {
+    ...(s as object),
+    seed: whole(s.seed, 'settings.seed', 0),
+    population: whole(s.population, 'settings.population', 2),
+    generations: whole(s.generations, 'settings.generations', 1),
+    steps: whole(s.steps, 'settings.steps', 1),
+  } as TrainSettings;
+  for (const k of ['state', 'genome', 'path'] as const) if (typeof r[k] !== 'string' || r[k] === '') failT(k, 'is not a non-empty string');
+  const generation = whole(r.generation, 'generation', 0);
+  const generations = whole(r.generations, 'generations', 1);
+  if (generation > generations) failT('generation', `${generation} is past generations (${generations})`);
+  if (typeof r.done !== 'boolean') failT('done', 'is not true or false');
+  if (typeof r.history !== 'string') failT('history', 'is not a string');
+  let history: unknown;
+  try {
+    history = JSON.parse(r.history as string);
+  } catch {
+    failT('history', 'is not JSON');
+  }
+  if (!Array.isArray(history) || history.length !== generation) failT('history', `does not hold ${generation} generations`);
+  if (r.champion !== null && typeof r.champion !== 'string') failT('champion', 'is not a string or null');
+  if (typeof r.name !== 'string') failT('name', 'is not a string');
+  if (typeof r.savedAt !== 'string') failT('savedAt', 'is not a string');
+  return {
+    format: TRAINING_FORMAT,
+    version: TRAINING_VERSION,
+    settings,
+    state: r.state as string,
+    generation,
+    generations,
+    done: r.done as boolean,
+    history: r.history as string,
+    champion: r.champion as string | null,
+    genome: r.genome as string,
+    name: r.name as string,
+    path: r.path as string,
+    savedAt: r.savedAt as string,
+  };
+}
+
+/** The one saved run of a stage. */
+export interface RunStore<T = SavedRun> {
+  /** The record as stored (check it with `parseSavedRun` / `parseSavedTraining`), or undefined. */
   load(): Promise<unknown>;
-  save(run: SavedRun): Promise<void>;
+  save(run: T): Promise<void>;
   clear(): Promise<void>;
 }
 
 const DB_NAME = 'evoswim';
 const DB_VERSION = 1;
 const STORE = 'runs';
-const KEY = 'stage1';
+/** The record of each stage. */
+export type RunKey = 'stage1' | 'stage2';
 
 function request<T>(req: IDBRequest<T>): Promise<T> {
   return new Promise((resolve, reject) => {
@@ -127,8 +211,8 @@ function request<T>(req: IDBRequest<T>): Promise<T> {
   });
 }
 
-/** Opens (creating on first use) the page's IndexedDB database. */
-export async function openRunStore(factory: IDBFactory = indexedDB): Promise<RunStore> {
+/** Opens (creating on first use) the page's IndexedDB database, for the record of stage `key`. */
+export async function openRunStore<T = SavedRun>(factory: IDBFactory = indexedDB, key: RunKey = 'stage1'): Promise<RunStore<T>> {
   const open = factory.open(DB_NAME, DB_VERSION);
   open.onupgradeneeded = () => {
     if (!open.result.objectStoreNames.contains(STORE)) open.result.createObjectStore(STORE);
@@ -146,16 +230,62 @@ export async function openRunStore(factory: IDBFactory = indexedDB): Promise<Run
       t.onabort = () => reject(t.error ?? new Error('IndexedDB write aborted'));
     });
   return {
-    load: () => request(tx('readonly').get(KEY)) as Promise<unknown>,
+    load: () => request(tx('readonly').get(key)) as Promise<unknown>,
     save: async (run) => {
       const store = tx('readwrite');
-      store.put(run, KEY);
+      store.put(run, key);
       await done(store.transaction);
     },
     clear: async () => {
       const store = tx('readwrite');
-      store.delete(KEY);
+      store.delete(key);
       await done(store.transaction);
     },
   };
+}
+
+/**
+ * Writes the newest of the records given to `store`, one write at a time: a
+ * record that comes while one is being written waits, and is replaced by any
+ * newer one (only the last generation matters). `failed` hears of errors.
+ */
+export class LatestWriter<T> {
+  readonly #store: RunStore<T>;
+  readonly #failed: (e: unknown) => void;
+  readonly #written: (record: T) => void;
+  #next: T | null = null;
+  #writing: Promise<void> | null = null;
+
+  /** `written` hears of each record once it is stored. */
+  constructor(store: RunStore<T>, failed: (e: unknown) => void, written: (record: T) => void = () => {}) {
+    this.#store = store;
+    this.#failed = failed;
+    this.#written = written;
+  }
+
+  write(record: T): void {
+    this.#next = record;
+    this.#writing ??= this.#drain();
+  }
+
+  /** Resolves once everything given has been written (or failed). */
+  async settled(): Promise<void> {
+    await this.#writing;
+  }
+
+  async #drain(): Promise<void> {
+    try {
+      for (let r = this.#next; r !== null; r = this.#next) {
+        this.#next = null;
+        try {
+          await this.#store.save(r);
+          this.#written(r);
+        } catch (e) {
+          this.#failed(e);
+        }
+      }
+    } finally {
+      this.#writing = null;
+    }
+  }
 }

@@ -2,6 +2,7 @@
 // and survivors (right axis) per generation, drawn by uPlot.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import { addCsvExport } from './export';
 
 const BEST = '#ffd34d';
 const SURVIVORS = '#7cc8e4';
@@ -12,6 +13,8 @@ const HEIGHT = 160;
 export interface TrainPoint {
   generation: number;
   best: number;
+  /** In the history the coordinator sends (`Training.history_json()`); exported, not drawn. */
+  mean?: number;
   survivors: number;
 }
 
@@ -19,6 +22,9 @@ export class TrainChart {
   readonly #plot: uPlot;
   readonly #container: HTMLElement;
   #points = 0;
+  #history: readonly TrainPoint[] = [];
+  /** Figure 11 (right): the chart's data as CSV, one row a generation. */
+  readonly #csv: { refresh(): void };
 
   constructor(container: HTMLElement) {
     this.#container = container;
@@ -49,6 +55,13 @@ export class TrainChart {
       [[], [], []],
       container,
     );
+    this.#csv = addCsvExport(
+      container,
+      ['generation', 'best', 'mean', 'survivors'],
+      () => this.#history.map((h) => [h.generation, h.best, h.mean ?? NaN, h.survivors]),
+      'evoswim-stage2-fitness.csv',
+      'train-csv',
+    );
     if (typeof ResizeObserver === 'function') new ResizeObserver(() => this.#resize()).observe(container);
   }
 
@@ -58,6 +71,8 @@ export class TrainChart {
 
   setHistory(history: readonly TrainPoint[]): void {
     this.#points = history.length;
+    this.#history = [...history];
+    this.#csv.refresh();
     this.#plot.setData([history.map((h) => h.generation), history.map((h) => h.best), history.map((h) => h.survivors)]);
   }
 

@@ -17,13 +17,19 @@ export interface LoadMessage {
   type: 'load';
   genome: string;
   dt: number;
+  /** The water's hemisphere torque (equations 6 to 8); absent: 'consistent'. */
+  drag?: DragForm;
 }
+
+/** Which hemisphere torque of equations 6 to 8 (sim-core `DragForm`): l^3, or l^2 as printed. */
+export type DragForm = 'consistent' | 'printed';
 
 /** Page → worker: develop the random creature of this seed (the page's fallback). */
 export interface LoadRandomMessage {
   type: 'load-random';
   seed: number;
   dt: number;
+  drag?: DragForm;
 }
 
 /**
@@ -34,12 +40,15 @@ export interface FollowMessage {
   type: 'follow';
   genome: string;
   path: string;
+  drag?: DragForm;
 }
 
 /** Page → worker: advance `steps` fixed steps, then reply with `poses`. */
 export interface FrameMessage {
   type: 'frame';
   steps: number;
+  /** Also send the simulation's introspection (`PosesMessage.overlay`): the page shows drag arrows, joint axes or the signal plot. */
+  overlay?: boolean;
 }
 
 /** Worker → page: the creature is built. `shapes` holds `[radius, length]` per part. */
@@ -72,12 +81,26 @@ export interface PosesMessage {
   /** Following a path: the current target point (Figure 7), transferred; null when swimming straight. */
   target: Float32Array | null;
   /**
-   * Following a path: the centre of mass at every step that is a multiple of
-   * 10 passed in this frame, 3 floats each (Figure 13's dots), transferred.
+   * The centre of mass at every step that is a multiple of 10 passed in this
+   * frame, 3 floats each (Figure 13's dots), transferred; swimming straight too.
    */
   trail: Float32Array | null;
   /** Following a path: how far along it (0 to 1) and the mean distance to it (m). */
   follow: { progress: number; meanDmin: number } | null;
+  /**
+   * Asked for by `FrameMessage.overlay`: what each step of this frame applied, as
+   * sim-core's `inspect` packs it (drag per part, joint anchor, axis, target and
+   * actual angle per DOF, the brain's outputs), one buffer per step one after the
+   * other (the state as it is when no step was taken); decoded by
+   * `shared/overlay.ts`'s `readOverlays`; transferred.
+   */
+  overlay?: Float32Array;
+  /**
+   * Figure 12's strobe: the poses (7 floats a part) at every step that is a
+   * multiple of 30 passed in this frame, with that step before each (1 + 7 P
+   * floats a snapshot), transferred. Absent when none was passed.
+   */
+  strobe?: Float32Array;
 }
 
 /** Worker → page: a load (or the wasm module) failed; `message` is one line. */
@@ -100,6 +123,18 @@ export interface EvolveSettings {
   generations: number;
   steps: number;
   phase_shift: boolean;
+  // The settings panel's (web/src/client/gui.ts); absent: the paper's values.
+  elite_fraction?: number;
+  copy_rate?: number;
+  crossover_rate?: number;
+  graft_rate?: number;
+  random_rate?: number;
+  fitter_probability?: number;
+  /** sim-core `MutationRates`. */
+  mutation?: Record<string, number>;
+  /** sim-core `GenerationRanges`: Table 1's ranges, each `[min, max]`. */
+  ranges?: Record<string, [number, number]>;
+  drag_form?: DragForm;
 }
 
 /** Page → coordinator: start a new run with a pool of `workers` evaluation workers. */
@@ -157,6 +192,7 @@ export interface EvolveSnapshotMessage {
   history: string;
   champion: string | null;
   championEvaluation: string | null;
+  memory?: MemoryFigures;
 }
 
 /** Coordinator → page: evaluations came back (sent for every batch). */
@@ -201,6 +237,8 @@ export interface EvalBatchMessage {
   steps: number;
   dt: number;
   cull: number | null;
+  /** The run's `drag_form`; absent: 'consistent'. */
+  drag?: DragForm;
   items: EvalItem[];
 }
 
@@ -214,6 +252,14 @@ export interface EvalResultsMessage {
   type: 'eval-results';
   batch: number;
   results: EvalResult[];
+  /** Bytes of the worker's wasm memory after the batch (the memory soak reads it). */
+  memory?: number;
+}
+
+/** Bytes of wasm memory: the coordinator's instance and each pool worker's (0 until it answered). */
+export interface MemoryFigures {
+  coordinator: number;
+  workers: number[];
 }
 
 /**
@@ -235,6 +281,11 @@ export interface TrainSettings {
   population: number;
   generations: number;
   steps: number;
+  /** Equation 11's weights (the settings panel's); absent: Table 1's 0.1, 2.0, 1.0. */
+  k1?: number;
+  k2?: number;
+  k3?: number;
+  drag_form?: DragForm;
 }
 
 /** Page → training coordinator: train `genome`'s brain on `path` (both JSON) with a pool of `workers`. */
@@ -279,6 +330,7 @@ export interface TrainSnapshotMessage {
   champion: string | null;
   /** `Training.state_json()`: what a reload resumes from. */
   state: string;
+  memory?: MemoryFigures;
 }
 
 /** Training coordinator → page: evaluations came back. */
@@ -390,7 +442,13 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'loaded':
       return distinct([msg.shapes.buffer, msg.poses.buffer, ...(msg.target ? [msg.target.buffer] : [])]);
     case 'poses':
-      return distinct([msg.poses.buffer, ...(msg.target ? [msg.target.buffer] : []), ...(msg.trail ? [msg.trail.buffer] : [])]);
+      return distinct([
+        msg.poses.buffer,
+        ...(msg.target ? [msg.target.buffer] : []),
+        ...(msg.trail ? [msg.trail.buffer] : []),
+        ...(msg.overlay ? [msg.overlay.buffer] : []),
+        ...(msg.strobe ? [msg.strobe.buffer] : []),
+      ]);
     case 'load':
     case 'load-random':
     case 'follow':

@@ -1,6 +1,6 @@
 // The worker's state and its answers to the page, apart from the worker scope so
 // that tests can drive it directly: one Swimmer at a time, freed when replaced.
-import { assertNever, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
+import { assertNever, type DragForm, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
 
 /** What a session needs of a swimmer (web/src/wasm.ts's `Swimmer`). */
 export interface SwimmerLike {
@@ -14,6 +14,10 @@ export interface SwimmerLike {
   time(): number;
   blewUp(): boolean;
   fitness(): number;
+  /** The run so far as `evoswim swim` reports it (JSON with f64 `distance` and `fitness`), when available. */
+  reportJson?(): string;
+  /** sim-core `inspect`'s buffer of what the last step applied (`PosesMessage.overlay`), when available. */
+  overlay?(): Float32Array;
   free(): void;
 }
 
@@ -29,19 +33,23 @@ export interface FollowerLike {
   steps(): number;
   blewUp(): boolean;
   reportJson(): string;
+  /** As `SwimmerLike.overlay`, with the brain's outputs. */
+  overlay?(): Float32Array;
   free(): void;
 }
 
 export interface SessionDeps {
   /** Builds a swimmer; throws an Error with a one-line message for a bad genome. */
-  makeSwimmer(genome: string, dt: number): SwimmerLike;
+  makeSwimmer(genome: string, dt: number, drag?: DragForm): SwimmerLike;
   /** Builds a path follower; throws an Error with a one-line message for a bad genome or path. */
-  makeFollower?(genome: string, path: string): FollowerLike;
+  makeFollower?(genome: string, path: string, drag?: DragForm): FollowerLike;
   randomGenome(seed: number): string;
 }
 
-/** A centre-of-mass dot is left every this many steps while following a path (Figure 13). */
+/** A centre-of-mass dot is left every this many steps (Figure 13). */
 export const TRAIL_EVERY = 10;
+/** The whole pose is kept every this many steps, for the strobe picture (Figure 12); a multiple of TRAIL_EVERY. */
+export const STROBE_EVERY = 30;
 /** The follower's step (the core's default dt), for the time shown. */
 const FOLLOW_DT = 0.05;
 
@@ -63,6 +71,8 @@ function swimmerBody(s: SwimmerLike): Body {
     time: () => s.time(),
     blewUp: () => s.blewUp(),
     fitness: () => s.fitness(),
+    ...(s.reportJson ? { reportJson: () => (s.reportJson as () => string).call(s) } : {}),
+    ...(s.overlay ? { overlay: () => (s.overlay as () => Float32Array).call(s) } : {}),
     free: () => s.free(),
   };
 }
@@ -83,6 +93,7 @@ function followerBody(f: FollowerLike): Body {
       const r = JSON.parse(f.reportJson()) as { fitness?: unknown };
       return typeof r.fitness === 'number' ? r.fitness : NaN;
     },
+    ...(f.overlay ? { overlay: () => (f.overlay as () => Float32Array).call(f) } : {}),
     free: () => f.free(),
   };
 }
@@ -116,17 +127,17 @@ export class Session {
   handle(msg: ToWorker): FromWorker | null {
     switch (msg.type) {
       case 'load':
-        return this.#load(msg.genome, msg.dt);
+        return this.#load(msg.genome, msg.dt, msg.drag);
       case 'load-random':
-        return this.#load(this.#deps.randomGenome(msg.seed), msg.dt);
+        return this.#load(this.#deps.randomGenome(msg.seed), msg.dt, msg.drag);
       case 'follow': {
         const make = this.#deps.makeFollower;
         if (!make) throw new Error('this worker cannot follow paths');
         this.close();
-        return this.#start(msg.genome, followerBody(make(msg.genome, msg.path)));
+        return this.#start(msg.genome, followerBody(make(msg.genome, msg.path, msg.drag)));
       }
       case 'frame':
-        return this.#frame(msg.steps);
+        return this.#frame(msg.steps, msg.overlay === true);
       default:
         return assertNever(msg);
     }
@@ -138,10 +149,10 @@ export class Session {
     this.#run = null;
   }
 
-  #load(genome: string, dt: number): FromWorker {
+  #load(genome: string, dt: number, drag?: DragForm): FromWorker {
     // The old creature goes first, whether or not the new one builds.
     this.close();
-    return this.#start(genome, swimmerBody(this.#deps.makeSwimmer(genome, dt)));
+    return this.#start(genome, swimmerBody(this.#deps.makeSwimmer(genome, dt, drag)));
   }
 
   #start(genome: string, swimmer: Body): FromWorker {
@@ -165,29 +176,36 @@ export class Session {
     };
   }
 
-  #frame(steps: number): FromWorker | null {
+  #frame(steps: number, wantOverlay: boolean): FromWorker | null {
     const run = this.#run;
     if (!run) return null;
     const n = Number.isFinite(steps) ? Math.max(0, Math.min(MAX_STEPS_PER_FRAME, Math.floor(steps))) : 0;
     const { swimmer } = run;
     const trail: number[] = [];
+    const strobe: number[] = [];
+    // Asked for the overlay: one step at a time, and the overlay of each (Figure 9's plot gets every step).
+    const overlays: Float32Array[] = [];
+    const stepOverlays = wantOverlay && swimmer.overlay !== undefined;
     if (!run.blewUp && n > 0) {
       let ok = true;
-      if (swimmer.follower) {
-        // Step to every multiple of TRAIL_EVERY on the way and leave a dot there.
-        let left = n;
-        while (left > 0 && ok) {
-          const now = swimmer.steps();
-          const chunk = Math.min(left, TRAIL_EVERY - (now % TRAIL_EVERY));
-          ok = swimmer.step(chunk);
-          left -= chunk;
-          if (ok && swimmer.steps() % TRAIL_EVERY === 0) {
-            const c = swimmer.com();
-            if (allFinite(c)) trail.push(...c);
+      // Step to every multiple of TRAIL_EVERY on the way and leave a dot there
+      // (Figure 13); at every multiple of STROBE_EVERY keep the whole pose (Figure 12).
+      let left = n;
+      while (left > 0 && ok) {
+        const now = swimmer.steps();
+        const chunk = stepOverlays ? 1 : Math.min(left, TRAIL_EVERY - (now % TRAIL_EVERY));
+        ok = swimmer.step(chunk);
+        left -= chunk;
+        if (ok && stepOverlays && swimmer.overlay) overlays.push(swimmer.overlay());
+        const at = swimmer.steps();
+        if (ok && at % TRAIL_EVERY === 0) {
+          const c = swimmer.com();
+          if (allFinite(c)) trail.push(...c);
+          if (at % STROBE_EVERY === 0) {
+            const p = swimmer.poses();
+            if (allFinite(p)) strobe.push(at, ...p);
           }
         }
-      } else {
-        ok = swimmer.step(n);
       }
       const poses = swimmer.poses();
       const com = swimmer.com();
@@ -201,7 +219,9 @@ export class Session {
     const c = run.lastCom;
     const s = run.start;
     const time = swimmer.time();
-    const fitness = swimmer.fitness();
+    // Straight swimming: distance and fitness exactly as `evoswim swim` prints them after as many steps (f64).
+    const report = swimReport(swimmer);
+    const fitness = report ? report.fitness : swimmer.fitness();
     const f = swimmer.follower;
     let follow: { progress: number; meanDmin: number } | null = null;
     if (f) {
@@ -216,13 +236,34 @@ export class Session {
       time: Number.isFinite(time) ? time : 0,
       steps: swimmer.steps(),
       fitness: Number.isFinite(fitness) ? fitness : 0,
-      distance: Math.hypot(c[0] - s[0], c[1] - s[1], c[2] - s[2]),
+      distance: report && Number.isFinite(report.distance) ? report.distance : Math.hypot(c[0] - s[0], c[1] - s[1], c[2] - s[2]),
       blewUp: run.blewUp,
       target: f ? finiteOrNull(f.target()) : null,
-      trail: f ? new Float32Array(trail) : null,
+      trail: new Float32Array(trail),
       follow,
+      // No step taken (a paused page turning an overlay on): the state as it is.
+      ...(stepOverlays && n === 0 && !run.blewUp && swimmer.overlay ? { overlay: swimmer.overlay() } : overlays.length ? { overlay: concat(overlays) } : {}),
+      ...(strobe.length ? { strobe: new Float32Array(strobe) } : {}),
     };
   }
+}
+
+/** The swimmer's own report (`evoswim swim`'s distance and fitness), or null for a follower or a swimmer without one. */
+function swimReport(swimmer: Body): { distance: number; fitness: number } | null {
+  if (swimmer.follower || !swimmer.reportJson) return null;
+  const r = JSON.parse(swimmer.reportJson()) as { distance?: unknown; fitness?: unknown };
+  return { distance: typeof r.distance === 'number' ? r.distance : NaN, fitness: typeof r.fitness === 'number' ? r.fitness : NaN };
+}
+
+function concat(parts: Float32Array[]): Float32Array {
+  if (parts.length === 1 && parts[0]) return parts[0];
+  const out = new Float32Array(parts.reduce((n, p) => n + p.length, 0));
+  let at = 0;
+  for (const p of parts) {
+    out.set(p, at);
+    at += p.length;
+  }
+  return out;
 }
 
 function finiteOrNull(a: Float32Array): Float32Array | null {

@@ -17,8 +17,8 @@ function send(msg: FromWorker): void {
 }
 
 const session = new Session({
-  makeSwimmer: (genome, dt) => new Swimmer(genome, dt),
-  makeFollower: (genome, path) => new Follower(genome, path),
+  makeSwimmer: (genome, dt, drag) => new Swimmer(genome, dt, drag),
+  makeFollower: (genome, path, drag) => new Follower(genome, path, drag),
   randomGenome: (seed) => randomGenome(seed),
 });
 

@@ -269,24 +269,44 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
             "--threads",
             "--out",
             "--dt",
+            "--settings",
         ],
         &["--quiet", "--phase-shift", "--no-cull"],
     )?;
-    if a.get("--seed").is_none() {
-        return Err(Failure::Input("--seed: required".into()));
+    // `--settings FILE`: EvolveSettings JSON (the page's settings panel can export
+    // it); the flags given override it. The seed may come from the file.
+    let (base, given) = match a.get("--settings") {
+        Some(f) => args::settings_file::<EvolveSettings>(f)?,
+        None => (EvolveSettings::default(), Vec::new()),
+    };
+    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
+        return Err(Failure::Input(
+            "--seed: required (or a \"seed\" in the --settings file)".into(),
+        ));
     }
     let out = a.required("--out")?.to_string();
-    let defaults = EvolveSettings::default();
     let settings = EvolveSettings {
-        seed: a.u64_or("--seed", 0)?,
-        population: a.u32_in("--population", 100, 2, 10_000)? as usize,
-        generations: a.u32_in("--generations", 100, 1, 100_000)?,
-        steps: a.u32_in("--steps", 500, 1, MAX_STEPS)?,
-        dt: a.f32_in("--dt", 0.05, 1e-4, 0.2)?,
-        phase_shift: a.has("--phase-shift"),
-        interim_cull: !a.has("--no-cull"),
-        ..defaults
+        seed: a.u64_or("--seed", base.seed)?,
+        population: match a.get("--population") {
+            Some(_) => a.u32_in("--population", 100, 2, 10_000)? as usize,
+            None => base.population,
+        },
+        generations: match a.get("--generations") {
+            Some(_) => a.u32_in("--generations", 100, 1, 100_000)?,
+            None => base.generations,
+        },
+        steps: match a.get("--steps") {
+            Some(_) => a.u32_in("--steps", 500, 1, MAX_STEPS)?,
+            None => base.steps,
+        },
+        dt: a.f32_in("--dt", base.dt, 1e-4, 0.2)?,
+        phase_shift: a.has("--phase-shift") || base.phase_shift,
+        interim_cull: !a.has("--no-cull") && base.interim_cull,
+        ..base
     };
+    if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
+        return Err(Failure::Input(format!("{f}: {e}")));
+    }
     let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
     let pool = thread_pool(threads)?;
     let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
@@ -314,7 +334,10 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     let ph = sim_core::development::develop(&champion.genotype);
     let mut best = champion.genotype.clone();
     let made_by = format!(
-        "evoswim evolve --seed {} --population {} --generations {} --steps {}{}{}",
+        "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}",
+        a.get("--settings")
+            .map(|f| format!(" --settings {f}"))
+            .unwrap_or_default(),
         settings.seed,
         settings.population,
         settings.generations,
@@ -390,25 +413,46 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
             "--threads",
             "--out",
             "--hidden-factor",
+            "--settings",
         ],
         &["--quiet"],
     )?;
     let creature_file = a.required("--creature")?.to_string();
     let path_file = a.required("--path")?.to_string();
-    if a.get("--seed").is_none() {
-        return Err(Failure::Input("--seed: required".into()));
+    // `--settings FILE`: TrainSettings JSON (k1, k2, k3, drag_form, the GA's
+    // rates...); the flags given override it. The seed may come from the file.
+    let (base, given) = match a.get("--settings") {
+        Some(f) => args::settings_file::<TrainSettings>(f)?,
+        None => (TrainSettings::default(), Vec::new()),
+    };
+    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
+        return Err(Failure::Input(
+            "--seed: required (or a \"seed\" in the --settings file)".into(),
+        ));
     }
     let out = a.required("--out")?.to_string();
     let creature = load_genome(&creature_file)?;
     let path = load_path(&path_file)?;
     let settings = TrainSettings {
-        seed: a.u64_or("--seed", 0)?,
-        population: a.u32_in("--population", 200, 2, 10_000)? as usize,
-        generations: a.u32_in("--generations", 100, 1, 100_000)?,
-        steps: a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
-        hidden_factor: a.f32_in("--hidden-factor", 1.0, 1.0, 2.0)?,
-        ..Default::default()
+        seed: a.u64_or("--seed", base.seed)?,
+        population: match a.get("--population") {
+            Some(_) => a.u32_in("--population", 200, 2, 10_000)? as usize,
+            None => base.population,
+        },
+        generations: match a.get("--generations") {
+            Some(_) => a.u32_in("--generations", 100, 1, 100_000)?,
+            None => base.generations,
+        },
+        steps: match a.get("--steps") {
+            Some(_) => a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
+            None => base.steps,
+        },
+        hidden_factor: a.f32_in("--hidden-factor", base.hidden_factor, 1.0, 2.0)?,
+        ..base
     };
+    if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
+        return Err(Failure::Input(format!("{f}: {e}")));
+    }
     let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
     let pool = thread_pool(threads)?;
     let start = std::time::Instant::now();
@@ -449,8 +493,9 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         .unwrap_or_else(|| serde_json::json!({}));
     provenance["stage2"] = serde_json::json!({
         "made_by": format!(
-            "evoswim train --creature {creature_file} --path {path_file}{} --seed {} --population {} --generations {} --steps {}",
+            "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}",
             a.get("--also-paths").map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
+            a.get("--settings").map(|f| format!(" --settings {f}")).unwrap_or_default(),
             settings.seed, settings.population, settings.generations, settings.steps
         ),
         "path": path_file,

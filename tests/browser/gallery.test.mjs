@@ -1,0 +1,333 @@
+// The gallery and the genome's ways in and out of the built page (dist/), in
+// headless Chromium: a shipped creature swims on load; choosing another shows
+// it (a follower on its path); the controls are reachable by Tab and labelled;
+// Export at a known step gives a file that the native `evoswim swim` swims to
+// the same distance and fitness, bit for bit; Import of that file gives the same
+// creature and swim; broken files are explained in one line while the creature
+// shown goes on and evolution still starts. Saves docs/screenshot.png.
+// Run after `vite build` and `cargo build --release`: node --test tests/browser/
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { after, before, describe, it } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { launch } from './chromium.mjs';
+import { serve } from './server.mjs';
+
+const ROOT = fileURLToPath(new URL('../../', import.meta.url));
+const DIST = join(ROOT, 'dist');
+const NATIVE =
+  process.env.EVOSWIM_NATIVE ??
+  (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
+const SCREENSHOT = join(ROOT, 'docs', 'screenshot.png');
+const read = (p) => readFileSync(join(ROOT, 'public', p), 'utf8');
+const MANIFEST = JSON.parse(read('gallery.json'));
+const canonical = (text) => JSON.stringify(JSON.parse(text));
+const withoutProvenance = (text) => {
+  const g = JSON.parse(text);
+  delete g.provenance;
+  return JSON.stringify(g);
+};
+
+/** `evoswim swim` of a genome file for `steps` steps: its JSON. */
+function nativeSwim(file, steps) {
+  assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);
+  return JSON.parse(execFileSync(NATIVE, ['swim', '--creature', file, '--steps', String(steps), '--quiet'], { encoding: 'utf8' }));
+}
+
+describe('the gallery, export and import in Chromium', () => {
+  let server;
+  let browser;
+  let page;
+  let tmp;
+  const problems = [];
+
+  before(async () => {
+    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
+    tmp = mkdtempSync(join(tmpdir(), 'evoswim-gallery-'));
+    server = await serve(DIST);
+    browser = await launch({ width: 1280, height: 800 });
+    page = browser.page;
+    page.on('console', (msg) => {
+      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
+    });
+    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
+    page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText ?? ''}`));
+    await page.goto(server.url, { waitUntil: 'load' });
+  });
+
+  after(async () => {
+    await browser?.close();
+    await server?.close();
+    if (tmp) rmSync(tmp, { recursive: true, force: true });
+  });
+
+  const hook = (name) => page.evaluate((n) => window.__evoswim[n](), name);
+  const measured = () => hook('measured');
+  const errorText = async () => ((await page.getByTestId('error').isVisible()) ? ((await page.getByTestId('error').textContent()) ?? '') : '');
+
+  /** Waits for `fn` in the page; on a time-out says what the page showed. */
+  async function waitFor(what, fn, arg, timeout = 60_000) {
+    try {
+      await page.waitForFunction(fn, arg, { timeout, polling: 50 });
+    } catch (e) {
+      const m = await measured().catch(() => '?');
+      throw new Error(
+        `${what}: ${e.message}\nmeasured: ${JSON.stringify({ ...m, genome: m?.genome?.slice?.(0, 60) })}\nerror element: ${JSON.stringify(await errorText().catch(() => '?'))}\n` +
+          `note: ${JSON.stringify(await page.getByTestId('creature-note').textContent().catch(() => '?'))}\npage problems:\n  ${problems.join('\n  ')}`,
+      );
+    }
+  }
+
+  const waitSteps = (n, timeout) => waitFor(`${n} steps`, (k) => (window.__evoswim?.steps() ?? 0) >= k, n, timeout);
+
+  /** The gallery item buttons' ids and whether each is pressed. */
+  const marks = () =>
+    page.$$eval('[data-testid="gallery-item"]', (bs) => bs.map((b) => [b.dataset.id, b.getAttribute('aria-pressed')]));
+
+  /** Shows gallery item `id` by clicking it, and waits until it is the creature shown and has swum a little. */
+  async function choose(id) {
+    const item = MANIFEST.items.find((i) => i.id === id);
+    await page.getByRole('button', { name: item.name, exact: true }).click();
+    await waitFor(`${id} shown`, (g) => window.__evoswim.gallery() === g && window.__evoswim.steps() >= 3, id);
+    return item;
+  }
+
+  /** Pauses the page and waits until no request in flight can change the step count. */
+  async function pauseAt(minSteps) {
+    await waitSteps(minSteps);
+    await page.getByTestId('pause').click();
+    assert.equal(await page.getByTestId('pause').getAttribute('aria-pressed'), 'true');
+    let last = -1;
+    for (;;) {
+      await page.waitForTimeout(400);
+      const s = await hook('steps');
+      if (s === last) return s;
+      last = s;
+    }
+  }
+
+  async function play() {
+    if ((await page.getByTestId('pause').getAttribute('aria-pressed')) === 'true') await page.getByTestId('pause').click();
+  }
+
+  it('shows a shipped creature swimming on load, from files served under /evoswim/', async () => {
+    await waitSteps(3);
+    const gallery = page.getByTestId('gallery');
+    assert.equal(await gallery.isVisible(), true);
+    const items = page.getByTestId('gallery-item');
+    assert.equal(await items.count(), MANIFEST.items.length);
+    // The default creature, marked as the one shown, and nothing else marked.
+    assert.equal(await hook('gallery'), MANIFEST.default);
+    assert.deepEqual(
+      await marks(),
+      MANIFEST.items.map((i) => [i.id, String(i.id === MANIFEST.default)]),
+    );
+    const item = MANIFEST.items.find((i) => i.id === MANIFEST.default);
+    assert.equal(canonical(await hook('genome')), canonical(read(item.file)));
+    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', new RegExp(item.name));
+    // Each item says how it was made: the command from its file's provenance, and its seed.
+    for (const i of MANIFEST.items) {
+      const text = (await page.locator(`[data-testid="gallery-item"][data-id="${i.id}"]`).textContent()) ?? '';
+      assert.ok(text.includes(i.made_by), `${i.id}: ${text}`);
+      assert.match(text, /seed \d+/);
+    }
+    // It swims: steps advance and the centre of mass moves.
+    const c0 = await hook('com');
+    const s0 = await hook('steps');
+    await page.waitForTimeout(1500);
+    const c1 = await hook('com');
+    assert.ok((await hook('steps')) >= s0 + 5);
+    assert.ok(Math.hypot(c1[0] - c0[0], c1[1] - c0[1], c1[2] - c0[2]) > 1e-3, `com ${c0} -> ${c1}`);
+    assert.equal(await errorText(), '');
+    // Every file came from under the sub-path, and was served.
+    const resources = await page.evaluate(() => performance.getEntriesByType('resource').map((r) => r.name));
+    assert.ok(resources.some((r) => r.endsWith('/gallery.json')));
+    for (const r of resources) assert.ok(r.startsWith(server.url) || r.startsWith('blob:') || r.startsWith('data:'), `${r} is not under ${server.url}`);
+    assert.ok(server.requests.length > 5);
+    assert.deepEqual(
+      server.requests.filter(([status, path]) => status !== 200 || !path.startsWith('/evoswim/')),
+      [],
+    );
+    assert.ok(server.requests.some(([, p]) => /^\/evoswim\/assets\/.+\.js$/.test(p)));
+    assert.ok(server.requests.some(([, p]) => /^\/evoswim\/assets\/.+\.wasm$/.test(p)));
+    assert.deepEqual(problems, []);
+  });
+
+  it('saves a screenshot of the page for the README', async () => {
+    await page.waitForTimeout(1500); // a second or two more of swimming
+    mkdirSync(join(ROOT, 'docs'), { recursive: true });
+    writeFileSync(SCREENSHOT, await page.screenshot());
+    assert.ok(readFileSync(SCREENSHOT).length > 20_000);
+  });
+
+  it('reaches every new control by Tab, each with a name', async () => {
+    await page.locator('body').focus();
+    await page.evaluate(() => document.activeElement?.blur());
+    const seen = [];
+    for (let i = 0; i < 25; i++) {
+      await page.keyboard.press('Tab');
+      seen.push(await page.evaluate(() => document.activeElement?.getAttribute('data-testid') ?? document.activeElement?.id ?? ''));
+    }
+    for (const id of ['gallery-item', 'export-genome', 'share-link', 'import-genome', 'follow-camera']) assert.ok(seen.includes(id), `${id} not reached by Tab: ${seen.join(', ')}`);
+    assert.equal(seen.filter((s) => s === 'gallery-item').length, MANIFEST.items.length);
+    // Names: buttons by their text, the file input and the toggle by their labels.
+    for (const i of MANIFEST.items) assert.equal(await page.getByRole('button', { name: i.name, exact: true }).count(), 1);
+    assert.equal(await page.getByRole('button', { name: 'Export genome' }).getAttribute('data-testid'), 'export-genome');
+    assert.equal(await page.getByRole('button', { name: 'Share link' }).getAttribute('data-testid'), 'share-link');
+    assert.equal(await page.getByLabel('Import genome').getAttribute('data-testid'), 'import-genome');
+    assert.equal(await page.getByLabel('Import genome').getAttribute('type'), 'file');
+    assert.equal(await page.getByLabel('follow camera').isChecked(), true);
+  });
+
+  it('shows the item chosen (by keyboard too), and a follower on its path', async () => {
+    const seed1 = MANIFEST.items.find((i) => i.id === 'swimmer-seed1');
+    await page.getByRole('button', { name: seed1.name, exact: true }).focus();
+    await page.keyboard.press('Enter');
+    await waitFor('swimmer-seed1 shown', () => window.__evoswim.gallery() === 'swimmer-seed1' && window.__evoswim.steps() >= 3);
+    assert.equal(canonical(await hook('genome')), canonical(read(seed1.file)));
+    assert.equal(await hook('mode'), 'swim');
+    assert.deepEqual(
+      (await marks()).filter(([, p]) => p === 'true'),
+      [['swimmer-seed1', 'true']],
+    );
+    assert.equal(await page.locator('[data-testid="gallery-item"][aria-current="true"]').getAttribute('data-id'), 'swimmer-seed1');
+
+    const follower = await choose('s-curve-follower');
+    assert.equal(await hook('mode'), 'follow');
+    assert.equal(canonical(await hook('genome')), canonical(read(follower.file)));
+    assert.deepEqual(await hook('path'), JSON.parse(read(follower.path)).points);
+    assert.equal(await page.getByTestId('path-preset').inputValue(), 's-curve');
+    assert.ok((await hook('target')) !== null, 'a follower has a target point');
+    const s = await hook('steps');
+    await waitSteps(s + 10);
+    assert.equal(await errorText(), '');
+  });
+
+  it('holds the camera still with "follow camera" off, and follows the creature with it on', async () => {
+    const moved = (a, b) => Math.hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    const toggle = page.getByLabel('follow camera');
+    await toggle.focus();
+    await page.keyboard.press('Space');
+    assert.equal(await toggle.isChecked(), false);
+    await page.waitForTimeout(300);
+    const cam0 = await hook('camera');
+    const com0 = await hook('com');
+    await page.waitForTimeout(2000);
+    const com1 = await hook('com');
+    assert.ok(moved(com0, com1) > 0.05, `the follower moved only ${moved(com0, com1)} m`);
+    assert.ok(moved(cam0, await hook('camera')) < 1e-6, 'the camera moved with follow camera off');
+    await page.keyboard.press('Space');
+    assert.equal(await toggle.isChecked(), true);
+    const cam1 = await hook('camera');
+    await page.waitForTimeout(2000);
+    assert.ok(moved(cam1, await hook('camera')) > 0.05, 'the camera stayed put with follow camera on');
+  });
+
+  let exported = null;
+
+  it('exports the genome at a known step; the native CLI swims it to the same distance and fitness', async () => {
+    await choose('swimmer-seed3');
+    const steps = await pauseAt(30);
+    const m = await measured();
+    assert.equal(m.steps, steps);
+    assert.equal(m.mode, 'swim');
+    assert.equal(m.blewUp, false);
+    assert.ok(m.distance > 0 && Number.isFinite(m.fitness));
+    // The HUD shows the same numbers, rounded.
+    assert.equal(await page.getByTestId('steps').textContent(), String(steps));
+    assert.equal(await page.getByTestId('distance').textContent(), m.distance.toFixed(2));
+    assert.equal(await page.getByTestId('fitness').textContent(), m.fitness.toFixed(2));
+
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-genome').click()]);
+    const file = join(tmp, download.suggestedFilename());
+    assert.match(download.suggestedFilename(), /^evoswim-swimmer-seed3-\d+-steps\.json$/);
+    await download.saveAs(file);
+    const text = readFileSync(file, 'utf8');
+    assert.doesNotMatch(text, /NaN|Infinity/);
+    const g = JSON.parse(text);
+    assert.equal(withoutProvenance(text), withoutProvenance(read('creatures/swimmer-seed3.json')));
+    // The provenance keeps how it was made and adds what the page measured.
+    assert.equal(g.provenance.made_by, 'evoswim evolve --seed 3 --population 100 --generations 100 --steps 500');
+    assert.equal(g.provenance.seed, 3);
+    assert.deepEqual(g.provenance.page.measured, { mode: 'swim', steps, dt: 0.05, distance: m.distance, fitness: m.fitness, blew_up: false, drag: 'consistent' });
+    assert.equal(g.provenance.page.source, 'gallery: swimmer-seed3');
+    assert.equal(g.provenance.page.check_with, `evoswim swim --creature FILE --steps ${steps} --dt 0.05`);
+
+    // The native CLI, at the page's step count: the same doubles.
+    const cli = nativeSwim(file, steps);
+    assert.equal(cli.steps, steps);
+    assert.equal(cli.distance, m.distance, `distance: CLI ${cli.distance}, page ${m.distance}`);
+    assert.equal(cli.fitness, m.fitness, `fitness: CLI ${cli.fitness}, page ${m.fitness}`);
+    assert.equal(cli.blew_up, false);
+    exported = { file, text, steps };
+    await play();
+  });
+
+  it('imports the exported file: the same creature, and the same swim', async () => {
+    assert.ok(exported, 'the export test ran first');
+    await page.getByTestId('import-genome').setInputFiles(exported.file);
+    await waitFor('the import is shown', (t) => window.__evoswim.genome() === t, exported.text);
+    assert.equal(withoutProvenance(await hook('genome')), withoutProvenance(read('creatures/swimmer-seed3.json')));
+    assert.equal(await errorText(), '');
+    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', /Imported evoswim-swimmer-seed3-\d+-steps\.json/);
+    // It carries the page's provenance, so it is not the gallery's file: nothing is marked.
+    assert.equal(await hook('gallery'), null);
+    assert.deepEqual((await marks()).filter(([, p]) => p === 'true'), []);
+    const steps = await pauseAt(exported.steps + 5);
+    const m = await measured();
+    const cli = nativeSwim(exported.file, steps);
+    assert.equal(cli.distance, m.distance);
+    assert.equal(cli.fitness, m.fitness);
+    await play();
+  });
+
+  it('explains each broken file in one line; the creature shown goes on, and evolution still starts', async () => {
+    await choose('swimmer-seed2');
+    const shown = await hook('genome');
+    const good = JSON.parse(read('creatures/swimmer-seed1.json'));
+    const variant = (f) => {
+      const g = structuredClone(good);
+      f(g);
+      return JSON.stringify(g, null, 2);
+    };
+    const cases = [
+      ['truncated.json', read('creatures/swimmer-seed1.json').slice(0, 700), /^truncated\.json: not valid JSON \(.+\)$/],
+      ['radius.json', variant((g) => (g.nodes[0].radius = 0)).replace('"radius": 0,', '"radius": 1e999,'), /^radius\.json: \/nodes\/0\/radius must be a finite number/],
+      ['too-wide.json', variant((g) => (g.nodes[0].radius = 0.9)), /^too-wide\.json: \/nodes\/0\/radius must be <= 0\.4$/],
+      ['future.json', variant((g) => (g.version = 2)), /^future\.json: version 2 is not supported; this page reads genome version 1$/],
+      ['missing-node.json', variant((g) => (g.edges[0].to = 31)), /^missing-node\.json: edges\[0\]\.to: refers to node 31 but there are only 2 nodes$/],
+      ['random.bin', Buffer.from(Array.from({ length: 4096 }, (_, i) => (i * 2654435761) >>> 24)), /^random\.bin: not valid JSON/],
+      ['big.json', Buffer.alloc(1024 * 1024 + 10, 0x20), /^big\.json: 1\.00 MiB is too big for a genome \(at most 1\.00 MiB\)$/],
+    ];
+    for (const [name, body, expected] of cases) {
+      const s0 = await hook('steps');
+      await page.getByTestId('import-genome').setInputFiles({ name, mimeType: 'application/json', buffer: Buffer.from(body) });
+      await waitFor(`${name} refused`, () => document.querySelector('[data-testid="error"]').hidden === false);
+      const text = await errorText();
+      assert.match(text, expected, `${name}: ${text}`);
+      assert.doesNotMatch(text, /\n/);
+      assert.equal(await page.getByTestId('error').getAttribute('role'), 'alert');
+      // The creature shown goes on swimming, not restarted.
+      assert.equal(await hook('genome'), shown, `${name} replaced the creature`);
+      await waitSteps(s0 + 3);
+      assert.ok((await hook('steps')) >= s0);
+      assert.equal(await hook('gallery'), 'swimmer-seed2');
+      await page.evaluate(() => {
+        const e = document.querySelector('[data-testid="error"]');
+        e.hidden = true;
+        e.textContent = '';
+      });
+    }
+    // Evolution still starts and goes on.
+    await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+    await page.getByLabel('population', { exact: true }).fill('6');
+    await page.getByLabel('generations', { exact: true }).fill('3');
+    await page.getByLabel('steps per evaluation', { exact: true }).fill('20');
+    await page.getByTestId('evolve-start').click();
+    await waitFor('generation 1', () => Number(document.querySelector('[data-testid="generation"]').textContent) >= 1, undefined, 120_000);
+    assert.deepEqual(problems, []);
+  });
+});

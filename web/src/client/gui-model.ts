@@ -1,0 +1,262 @@
+// The settings panel's values (gui.ts draws them with lil-gui): the paper's
+// defaults, what of them goes into a run's settings JSON, and reading them back
+// from the URL and from localStorage. Pure, tested in tests/web/gui-model.test.ts;
+// tests/wasm/gui-model.test.ts checks the defaults against sim-core's and that the
+// core accepts what this module sends.
+//
+// Field names are sim-core's (`EvolveSettings`, `GenerationRanges`,
+// `MutationRates`, `TrainSettings`), so the JSON goes to the core unchanged and a
+// downloaded file works with `evoswim evolve --settings FILE`.
+import type { DragForm } from '../shared/protocol';
+
+export type { DragForm };
+
+/** sim-core `GenerationRanges`: each `[min, max]`. */
+export interface Ranges {
+  body_parts: [number, number];
+  length: [number, number];
+  radius: [number, number];
+  theta: [number, number];
+  phi: [number, number];
+  delta: [number, number];
+  cycle_duration: [number, number];
+  control_points: [number, number];
+  dofs: [number, number];
+  scale: [number, number];
+}
+
+/** sim-core `MutationRates`. */
+export interface Mutation {
+  parameters_per_genotype: number;
+  step: number;
+  add_node: number;
+  drop_node: number;
+  add_edge: number;
+  drop_edge: number;
+  recursion: number;
+  dof_count: number;
+  point_count: number;
+}
+
+/** Everything the settings panel holds (the seed lives in the stage-1 form). */
+export interface GuiSettings {
+  elite_fraction: number;
+  copy_rate: number;
+  crossover_rate: number;
+  graft_rate: number;
+  random_rate: number;
+  fitter_probability: number;
+  mutation: Mutation;
+  ranges: Ranges;
+  drag_form: DragForm;
+  k1: number;
+  k2: number;
+  k3: number;
+}
+
+/** f32 pi as sim-core writes it (Table 1's angle ranges end there). */
+export const PI_F32 = 3.1415927;
+
+/**
+ * The paper's values: Table 1 (ranges, k1 k2 k3), section 8 (elites 20%,
+ * copy 30% with the fitter at 90%, crossover 30%, grafting 30%, random 10%);
+ * where the paper is silent, sim-core's defaults (mutation rates, DOF per joint,
+ * scale factors) and the consistent drag form.
+ */
+export const PAPER: Readonly<GuiSettings> = Object.freeze({
+  elite_fraction: 0.2,
+  copy_rate: 0.3,
+  crossover_rate: 0.3,
+  graft_rate: 0.3,
+  random_rate: 0.1,
+  fitter_probability: 0.9,
+  mutation: Object.freeze({
+    parameters_per_genotype: 2,
+    step: 0.1,
+    add_node: 0.05,
+    drop_node: 0.05,
+    add_edge: 0.05,
+    drop_edge: 0.05,
+    recursion: 0.05,
+    dof_count: 0.05,
+    point_count: 0.05,
+  }) as Mutation,
+  ranges: Object.freeze({
+    body_parts: [3, 10],
+    length: [0.2, 1],
+    radius: [0.1, 0.4],
+    theta: [0, PI_F32],
+    phi: [0, PI_F32],
+    delta: [0, PI_F32],
+    cycle_duration: [0.3, 1.2],
+    control_points: [2, 6],
+    dofs: [1, 3],
+    scale: [0.5, 2],
+  }) as Ranges,
+  drag_form: 'consistent',
+  k1: 0.1,
+  k2: 2,
+  k3: 1,
+}) as GuiSettings;
+
+export const RATE_KEYS = ['elite_fraction', 'copy_rate', 'crossover_rate', 'graft_rate', 'random_rate', 'fitter_probability'] as const;
+export const BREEDING_KEYS = ['copy_rate', 'crossover_rate', 'graft_rate', 'random_rate'] as const;
+export const MUTATION_KEYS = Object.keys(PAPER.mutation) as (keyof Mutation)[];
+export const RANGE_KEYS = Object.keys(PAPER.ranges) as (keyof Ranges)[];
+export const K_KEYS = ['k1', 'k2', 'k3'] as const;
+
+/**
+ * The hard caps of each range (sim-core `crate::ranges`, which every genome is
+ * validated against), the step of its controls and whether it counts things.
+ */
+export const RANGE_CAPS: Record<keyof Ranges, { cap: [number, number]; step: number; whole: boolean; unit: string }> = {
+  body_parts: { cap: [1, 10], step: 1, whole: true, unit: '' },
+  length: { cap: [0.2, 1], step: 0.01, whole: false, unit: 'm' },
+  radius: { cap: [0.1, 0.4], step: 0.01, whole: false, unit: 'm' },
+  theta: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
+  phi: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
+  delta: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
+  cycle_duration: { cap: [0.3, 1.2], step: 0.01, whole: false, unit: 's' },
+  control_points: { cap: [2, 6], step: 1, whole: true, unit: '' },
+  dofs: { cap: [1, 3], step: 1, whole: true, unit: '' },
+  scale: { cap: [0.5, 2], step: 0.01, whole: false, unit: '×' },
+};
+
+/** The largest k the panel offers (the core takes up to 100). */
+export const K_PANEL_MAX = 10;
+
+/** A deep copy (the panel edits its own). */
+export function copySettings(s: Readonly<GuiSettings>): GuiSettings {
+  const ranges = {} as Ranges;
+  for (const k of RANGE_KEYS) ranges[k] = [s.ranges[k][0], s.ranges[k][1]];
+  return { ...s, mutation: { ...s.mutation }, ranges };
+}
+
+/** The part of sim-core `EvolveSettings` the panel sets (merged over the form's seed, population...). */
+export function evolveExtras(s: Readonly<GuiSettings>) {
+  const c = copySettings(s);
+  return {
+    elite_fraction: c.elite_fraction,
+    copy_rate: c.copy_rate,
+    crossover_rate: c.crossover_rate,
+    graft_rate: c.graft_rate,
+    random_rate: c.random_rate,
+    fitter_probability: c.fitter_probability,
+    mutation: c.mutation as unknown as Record<string, number>,
+    ranges: c.ranges as unknown as Record<string, [number, number]>,
+    drag_form: c.drag_form,
+  };
+}
+
+/** The part of sim-core `TrainSettings` the panel sets. */
+export function trainExtras(s: Readonly<GuiSettings>) {
+  return { k1: s.k1, k2: s.k2, k3: s.k3, drag_form: s.drag_form };
+}
+
+/** The breeding rates as shares of their sum (sim-core normalises them so), or null when they add to 0. */
+export function breedingShares(s: Readonly<GuiSettings>): Record<(typeof BREEDING_KEYS)[number], number> | null {
+  const sum = BREEDING_KEYS.reduce((a, k) => a + s[k], 0);
+  if (!(sum > 0)) return null;
+  return { copy_rate: s.copy_rate / sum, crossover_rate: s.crossover_rate / sum, graft_rate: s.graft_rate / sum, random_rate: s.random_rate / sum };
+}
+
+function sameNumber(a: number, b: number): boolean {
+  return a === b || Math.abs(a - b) <= 1e-7 * Math.max(1, Math.abs(a), Math.abs(b));
+}
+
+/** True when every value is the paper's. */
+export function isPaper(s: Readonly<GuiSettings>): boolean {
+  return Object.keys(queryParams(s)).length === 0;
+}
+
+/** The URL query parameters of the values that differ from the paper's (`ranges.radius=0.1,0.2`, `mutation.step=0.2`, `k1=0.5`, `drag_form=printed`). */
+export function queryParams(s: Readonly<GuiSettings>): Record<string, string> {
+  const out: Record<string, string> = {};
+  for (const k of [...RATE_KEYS, ...K_KEYS]) if (!sameNumber(s[k], PAPER[k])) out[k] = String(s[k]);
+  for (const k of MUTATION_KEYS) if (!sameNumber(s.mutation[k], PAPER.mutation[k])) out[`mutation.${k}`] = String(s.mutation[k]);
+  for (const k of RANGE_KEYS) {
+    const [lo, hi] = s.ranges[k];
+    if (!sameNumber(lo, PAPER.ranges[k][0]) || !sameNumber(hi, PAPER.ranges[k][1])) out[`ranges.${k}`] = `${lo},${hi}`;
+  }
+  if (s.drag_form !== PAPER.drag_form) out.drag_form = s.drag_form;
+  return out;
+}
+
+function parseNumber(text: string, name: string): number {
+  const t = text.trim();
+  const x = t === '' ? NaN : Number(t);
+  if (!Number.isFinite(x)) throw new Error(`${name}: ${JSON.stringify(text)} is not a number`);
+  return x;
+}
+
+function parsePair(text: string, name: string): [number, number] {
+  const parts = text.split(',');
+  if (parts.length !== 2) throw new Error(`${name}: ${JSON.stringify(text)} is not two numbers MIN,MAX`);
+  return [parseNumber(parts[0] ?? '', name), parseNumber(parts[1] ?? '', name)];
+}
+
+function parseDrag(text: string, name: string): DragForm {
+  const t = text.trim().toLowerCase();
+  if (t === 'consistent' || t === 'printed') return t;
+  throw new Error(`${name}: ${JSON.stringify(text)} is neither consistent nor printed`);
+}
+
+/**
+ * `base` with what the URL query sets (the names of `queryParams`); bad values
+ * are reported, one line each, and left out. Whether the values make sense
+ * together (min below max, within the caps) is the core's to say.
+ */
+export function settingsFromQuery(search: string, base: Readonly<GuiSettings> = PAPER): { settings: GuiSettings; errors: string[] } {
+  const q = new URLSearchParams(search);
+  const s = copySettings(base);
+  const errors: string[] = [];
+  const take = (name: string, set: (v: string) => void) => {
+    const v = q.get(name);
+    if (v === null) return;
+    try {
+      set(v);
+    } catch (e) {
+      errors.push(`URL ${(e as Error).message}`);
+    }
+  };
+  for (const k of [...RATE_KEYS, ...K_KEYS]) take(k, (v) => (s[k] = parseNumber(v, k)));
+  for (const k of MUTATION_KEYS) take(`mutation.${k}`, (v) => (s.mutation[k] = parseNumber(v, `mutation.${k}`)));
+  for (const k of RANGE_KEYS) take(`ranges.${k}`, (v) => (s.ranges[k] = parsePair(v, `ranges.${k}`)));
+  take('drag_form', (v) => (s.drag_form = parseDrag(v, 'drag_form')));
+  return { settings: s, errors };
+}
+
+/** The localStorage key of the panel's values. */
+export const STORAGE_KEY = 'evoswim.settings';
+const STORAGE_VERSION = 1;
+
+/** The text to store. */
+export function storedText(s: Readonly<GuiSettings>): string {
+  return JSON.stringify({ version: STORAGE_VERSION, settings: s });
+}
+
+/** Values read back from storage: each field that is there and well formed, the paper's for the rest. */
+export function settingsFromStored(text: string | null): GuiSettings {
+  const s = copySettings(PAPER);
+  if (text === null) return s;
+  let v: unknown;
+  try {
+    v = JSON.parse(text);
+  } catch {
+    return s;
+  }
+  const o = (v as { version?: unknown; settings?: unknown } | null) ?? {};
+  if (o.version !== STORAGE_VERSION || typeof o.settings !== 'object' || o.settings === null) return s;
+  const got = o.settings as Record<string, unknown>;
+  const num = (x: unknown): x is number => typeof x === 'number' && Number.isFinite(x);
+  for (const k of [...RATE_KEYS, ...K_KEYS]) if (num(got[k])) s[k] = got[k];
+  const m = (got.mutation ?? {}) as Record<string, unknown>;
+  for (const k of MUTATION_KEYS) if (num(m[k])) s.mutation[k] = m[k];
+  const r = (got.ranges ?? {}) as Record<string, unknown>;
+  for (const k of RANGE_KEYS) {
+    const p = r[k];
+    if (Array.isArray(p) && p.length === 2 && num(p[0]) && num(p[1])) s.ranges[k] = [p[0], p[1]];
+  }
+  if (got.drag_form === 'consistent' || got.drag_form === 'printed') s.drag_form = got.drag_form;
+  return s;
+}
