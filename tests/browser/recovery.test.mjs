@@ -20,7 +20,8 @@ const NATIVE =
   process.env.EVOSWIM_NATIVE ??
   (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
 const EVOLVE = { seed: 4, population: 12, generations: 30, steps: 100 };
-const TRAIN = { seed: 3, population: 8, generations: 25, steps: 150 };
+// Long enough (several seconds in the page) that a reload lands mid-run on a loaded machine.
+const TRAIN = { seed: 3, population: 8, generations: 80, steps: 300 };
 
 function native(args) {
   assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);
