@@ -1,0 +1,64 @@
+#!/usr/bin/env node
+// `npm run bench:fps:page`: frames a second the built page (dist/) draws one
+// swimming creature, idle and while stage 1 evolves in the workers, in
+// headless Chromium. Counts requestAnimationFrame callbacks over a window of
+// wall time (a benchmark, never a test). Headless Chromium draws WebGL in
+// software (SwiftShader) on the same cores as the workers, so a real GPU
+// does better. Prints one JSON object.
+//   node scripts/fps-page.mjs [--seconds 5] [--workers 2]
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { launch } from '../tests/browser/chromium.mjs';
+import { serve } from '../tests/browser/server.mjs';
+import { UsageError, parseFlags, runCli } from './lib/args.mjs';
+import { ROOT } from './lib/proc.mjs';
+
+function whole(flags, name, fallback) {
+  const v = flags.get(name);
+  if (v === undefined) return fallback;
+  const n = Number(v);
+  if (!Number.isSafeInteger(n) || n < 1) throw new UsageError(name, `${v} is not a whole number >= 1`);
+  return n;
+}
+
+runCli(async (argv) => {
+  const flags = parseFlags(argv, ['--seconds', '--workers']);
+  const seconds = whole(flags, '--seconds', 5);
+  const workers = whole(flags, '--workers', 2);
+  const dist = join(ROOT, 'dist');
+  if (!existsSync(join(dist, 'index.html'))) throw new Error('dist/ is missing: run `npm run build` first');
+  const server = await serve(dist);
+  const [width, height] = (process.env.FPS_VIEWPORT ?? '1280x800').split('x').map(Number);
+  const browser = await launch({ width, height });
+  try {
+    const page = browser.page;
+    await page.goto(`${server.url}?workers=${workers}`, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.__evoswim.steps() > 20, null, { timeout: 60_000 });
+    const fps = () =>
+      page.evaluate(
+        (ms) =>
+          new Promise((resolve) => {
+            let frames = 0;
+            const start = performance.now();
+            const tick = (now) => {
+              frames++;
+              if (now - start < ms) requestAnimationFrame(tick);
+              else resolve((frames * 1000) / (now - start));
+            };
+            requestAnimationFrame(tick);
+          }),
+        seconds * 1000,
+      );
+    const idle = await fps();
+    for (const [k, v] of Object.entries({ seed: 1, population: 100, generations: 100, steps: 500 })) await page.getByTestId(`evolve-${k}`).fill(String(v));
+    await page.getByTestId('evolve-start').click();
+    await page.waitForFunction(() => window.__evoswim.evolution().phase === 'running', null, { timeout: 60_000 });
+    const evolving = await fps();
+    const steps = await page.evaluate(() => window.__evoswim.steps());
+    process.stdout.write(`${JSON.stringify({ seconds, workers, fps_idle: Math.round(idle * 10) / 10, fps_evolving: Math.round(evolving * 10) / 10, steps_shown: steps })}\n`);
+    return 0;
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+});
