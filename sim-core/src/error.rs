@@ -12,8 +12,8 @@ pub struct InputError {
 impl InputError {
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
         InputError {
-            field: field.into(),
-            message: one_line(&message.into()),
+            field: printable(&field.into(), MAX_FIELD_CHARS),
+            message: printable(&one_line(&message.into()), MAX_MESSAGE_CHARS),
         }
     }
 
@@ -22,8 +22,31 @@ impl InputError {
     }
 }
 
+/// Longest field and message kept: a hostile file's key names are echoed, and
+/// a megabyte of key must not become a megabyte of error line.
+const MAX_FIELD_CHARS: usize = 200;
+const MAX_MESSAGE_CHARS: usize = 1000;
+
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// `s` with control characters escaped (a JSON key may hold a newline) and
+/// cut to `max` characters.
+fn printable(s: &str, max: usize) -> String {
+    let mut out = String::new();
+    for (n, c) in s.chars().enumerate() {
+        if n == max {
+            out.push('…');
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 impl fmt::Display for InputError {
@@ -78,4 +101,18 @@ pub fn check_count(field: &str, n: usize, range: (usize, usize)) -> Result<(), I
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_key_with_control_characters_stays_one_short_line() {
+        let e = InputError::new("edges[0].l_perc\nt\r", "unknown field `l_perc\nt`");
+        let line = e.to_string();
+        assert_eq!(line, "edges[0].l_perc\\nt\\r: unknown field `l_perc t`");
+        let long = InputError::new("k".repeat(10_000), "m ".repeat(10_000)).to_string();
+        assert!(!long.contains('\n') && long.chars().count() < 1300, "{}", long.len());
+    }
 }

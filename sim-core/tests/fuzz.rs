@@ -1,10 +1,19 @@
 //! Untrusted input at scale: mangled genome and path files must end in a clean
 //! error or a valid body that swims, never a panic. (Issue 6's fuzzing starts here;
-//! more cases: PROPTEST_CASES=100000 cargo test --release --test fuzz.)
+//! more cases: `npm run fuzz:nightly`, or PROPTEST_CASES=100000 cargo test --release --test fuzz.)
 use proptest::prelude::*;
 use sim_core::genotype::Genotype;
 use sim_core::path::Path;
 use sim_core::swim::{swim, SwimSettings};
+
+/// Cases per property: 10,000 in CI, `PROPTEST_CASES` when set (the nightly
+/// script, `npm run fuzz:nightly`, asks for a million).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(10_000)
+}
 
 fn valid_genome_text(seed: u64) -> String {
     sim_core::random::random_genotype(seed).to_json()
@@ -113,7 +122,7 @@ fn check_genome(bytes: &[u8]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 10_000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
 
     #[test]
     fn mangled_genomes_are_refused_or_swim(seed in 0u64..50, m1 in mangle(), m2 in mangle()) {
