@@ -113,6 +113,10 @@ mod tests {
         let line = e.to_string();
         assert_eq!(line, "edges[0].l_perc\\nt\\r: unknown field `l_perc t`");
         let long = InputError::new("k".repeat(10_000), "m ".repeat(10_000)).to_string();
-        assert!(!long.contains('\n') && long.chars().count() < 1300, "{}", long.len());
+        assert!(
+            !long.contains('\n') && long.chars().count() < 1300,
+            "{}",
+            long.len()
+        );
     }
 }

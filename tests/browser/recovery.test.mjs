@@ -83,7 +83,8 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
     await waitFor('the run ends', () => window.__evoswim.evolution().phase === 'done');
     const view = await page.evaluate(() => window.__evoswim.evolution());
     const error = await page.getByTestId('error').textContent();
-    assert.match(error, /failed: (injected crash|it stopped answering \(hung\))[^;]*; a new one took its place and its work is redone/);
+    // The last of the two reports (the error event's text says "Uncaught Error: injected crash").
+    assert.match(error, /failed: (Uncaught Error: )?(injected crash|it stopped answering \(hung\)); a new one took its place and its work is redone/);
     assert.equal(view.workers, 2, 'both workers are back');
     const out = join(dir, 'evolved.json');
     const args = ['evolve', '--seed', EVOLVE.seed, '--population', EVOLVE.population, '--generations', EVOLVE.generations, '--steps', EVOLVE.steps];
