@@ -10,15 +10,10 @@ import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
+import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const DIST = join(ROOT, 'dist');
-const NATIVE =
-  process.env.EVOSWIM_NATIVE ??
-  (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
 const SETTINGS = { seed: 1, population: 10, generations: 100, steps: 60 };
 
 describe('stage 1 evolution in Chromium', () => {

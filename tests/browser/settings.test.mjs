@@ -11,17 +11,12 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
+import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const DIST = join(ROOT, 'dist');
-const NATIVE =
-  process.env.EVOSWIM_NATIVE ??
-  (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
 /** A tiny stage-1 run. */
 const TINY = { population: 4, generations: 2, steps: 20 };
 

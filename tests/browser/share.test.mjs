@@ -9,18 +9,13 @@
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
-import { join, resolve } from 'node:path';
+import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { deflateRawSync } from 'node:zlib';
 import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
+import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const DIST = join(ROOT, 'dist');
-const NATIVE =
-  process.env.EVOSWIM_NATIVE ??
-  (process.env.CARGO_TARGET_DIR ? resolve(ROOT, process.env.CARGO_TARGET_DIR, 'release', 'evoswim') : join(ROOT, 'target', 'release', 'evoswim'));
 const publicFile = (p) => join(ROOT, 'public', p);
 const read = (p) => readFileSync(publicFile(p), 'utf8');
 const MANIFEST = JSON.parse(read('gallery.json'));

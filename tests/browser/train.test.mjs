@@ -8,12 +8,10 @@ import assert from 'node:assert/strict';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
+import { ROOT, DIST } from './paths.mjs';
 
-const ROOT = fileURLToPath(new URL('../../', import.meta.url));
-const DIST = join(ROOT, 'dist');
 const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
 
 describe('stage 2: the path editor and training in Chromium', () => {
