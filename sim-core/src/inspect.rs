@@ -4,8 +4,7 @@
 //!
 //! - Per body part ([`PartDrag`]): the drag force and torque of equations 2 to 9
 //!   (as bounded by [`crate::drag::limited_drag`]) that `Swimmer::step` applied in
-//!   the last step, in world axes. They are rapier's user force and torque of the
-//!   part, which the world sets once per step and rapier keeps until the next.
+//!   the last step, in world axes, as the world handed them to the engine.
 //! - Per joint DOF ([`DofState`]): the joint's anchor and its hinge axis in world
 //!   coordinates, the target angle the PD motor aimed for in the last step
 //!   (equation 1, or the brain's modulated signal, mapped onto the DOF's limits)
@@ -66,15 +65,13 @@ pub const DOF_FLOATS: usize = 14;
 impl Swimmer {
     /// The drag applied to every body part in the last step (zero before the first).
     pub fn part_drags(&self) -> Vec<PartDrag> {
-        self.parts
+        self.drags
             .iter()
-            .map(|p| {
-                let rb = &self.bodies[p.body];
-                PartDrag {
-                    centre: rb.translation(),
-                    force: rb.user_force(),
-                    torque: rb.user_torque(),
-                }
+            .enumerate()
+            .map(|(b, &(force, torque))| PartDrag {
+                centre: self.engine.state(b).position,
+                force,
+                torque,
             })
             .collect()
     }
@@ -82,11 +79,8 @@ impl Swimmer {
     /// Every motorised DOF in body-part order, then DOF order (the order of
     /// [`crate::world::Modulation`]). Empty when the motors are off.
     pub fn dof_states(&self) -> Vec<DofState> {
-        let Some((mb, _)) = self.multibody.and_then(|h| self.multibody_joints.get(h)) else {
-            return Vec::new();
-        };
-        // The part of each DOF, in the order the world made its motors.
-        let owners: Vec<usize> = self
+        // The part and axis of each DOF, in the order the world made its motors.
+        let owners: Vec<(usize, usize)> = self
             .phenotype()
             .parts
             .iter()
@@ -95,30 +89,24 @@ impl Swimmer {
             .flat_map(|(i, p)| {
                 p.joint
                     .iter()
-                    .flat_map(move |j| j.dofs.iter().map(move |_| i))
+                    .flat_map(move |j| j.dofs.iter().map(move |d| (i, d.axis)))
             })
             .collect();
         let modulation = self.modulation.as_ref();
-        self.motors
-            .iter()
-            .enumerate()
-            .filter_map(|(k, m)| {
-                let link = mb.link(m.link)?;
-                let axis_index = m.slot - 3;
-                // The hinge turns the child side's frame 2 about its own axis, so
-                // that axis is the same in world axes on both sides of the joint.
-                let frame = *self.bodies[link.rigid_body_handle()].position()
-                    * link.joint.data.local_frame2;
-                Some(DofState {
-                    part: owners.get(k).copied().unwrap_or(usize::MAX),
+        (0..self.motors.len())
+            .map(|k| {
+                let (part, axis_index) = owners[k];
+                let (anchor, axis) = self.engine.hinge_frame(k);
+                DofState {
+                    part,
                     axis_index,
-                    anchor: frame.translation,
-                    axis: (frame.rotation * Vec3::AXES[axis_index]).normalize(),
+                    anchor,
+                    axis,
                     target: self.targets[k],
-                    angle: link.joint.coords()[m.slot],
+                    angle: self.engine.hinge_angle(k),
                     held_scale: modulation.map_or(1.0, |b| b.scale[k]),
                     held_shift: modulation.map_or(0.0, |b| b.shift[k]),
-                })
+                }
             })
             .collect()
     }

@@ -2,7 +2,8 @@
 //!
 //! Pure Rust with no web dependency; it builds and tests natively and for wasm32.
 //! Modules follow the paper: `genotype` (section 3), `development` (Figure 3),
-//! `controller` (equation 1), `drag` (equations 2 to 9), `world` (section 5),
+//! `controller` (equation 1), `drag` (equations 2 to 9), `physics` and `world`
+//! (section 5),
 //! `fitness` (equation 10), `swim` (a straight-swimming run and its report).
 pub mod brain;
 pub mod controller;
@@ -19,6 +20,7 @@ pub mod inspect;
 pub mod mass;
 pub mod mjcf;
 pub mod path;
+pub mod physics;
 pub mod random;
 pub mod ranges;
 pub mod rng;

@@ -160,6 +160,7 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
             "--dt",
             "--trace",
             "--solver-iterations",
+            "--engine",
         ],
         &["--printed", "--quiet"],
     )?;
@@ -171,6 +172,7 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     if a.has("--printed") {
         settings.world.drag_form = DragForm::Printed;
     }
+    settings.world.engine = engine(&a)?;
     settings.world.solver_iterations = a.u32_in(
         "--solver-iterations",
         settings.world.solver_iterations as u32,
@@ -215,7 +217,7 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     use std::time::Instant;
     let a = Args::parse(
         raw,
-        &["--creature", "--evals", "--threads", "--steps"],
+        &["--creature", "--evals", "--threads", "--steps", "--engine"],
         &["--quiet"],
     )?;
     let path = a
@@ -225,7 +227,8 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
     let threads = a.u32_in("--threads", 1, 1, 256)? as usize;
     let genotype = load_genome(path)?;
-    let settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
+    let mut settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
+    settings.world.engine = engine(&a)?;
     let pool = thread_pool(threads)?;
     let one = |_: u32| {
         let t = Instant::now();
@@ -251,7 +254,18 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
         "body_parts": ph.parts.len(),
         "dofs": ph.dofs(),
         "threads": threads,
+        "engine": settings.world.engine.name(),
     })))
+}
+
+/// `--engine featherstone|rapier` (default featherstone; see `sim_core::physics`).
+fn engine(a: &Args) -> Result<sim_core::physics::EngineKind, Failure> {
+    let name = a.get("--engine").unwrap_or("featherstone");
+    sim_core::physics::EngineKind::from_name(name).ok_or_else(|| {
+        Failure::Input(format!(
+            "--engine must be featherstone or rapier, not {name:?}"
+        ))
+    })
 }
 
 /// Stage 1: evolves straight swimmers, evaluating each generation in parallel.
@@ -355,6 +369,7 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     );
     best.provenance = Some(serde_json::json!({
         "made_by": made_by,
+        "engine": sim_core::physics::EngineKind::default().name(),
         "seed": settings.seed,
         "settings": settings,
         "fitness": champion.evaluation.fitness,
@@ -498,6 +513,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
             a.get("--settings").map(|f| format!(" --settings {f}")).unwrap_or_default(),
             settings.seed, settings.population, settings.generations, settings.steps
         ),
+        "engine": sim_core::physics::EngineKind::default().name(),
         "path": path_file,
         "also_paths": a.get("--also-paths"),
         "settings": settings,

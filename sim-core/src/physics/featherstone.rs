@@ -1,0 +1,568 @@
+//! The creature's body as a tree of hinges in reduced coordinates, stepped with
+//! Featherstone's articulated-body algorithm (ABA): three passes over the links, so
+//! a step costs O(links), where a dense multibody mass matrix costs O(links²) to
+//! build and O(links³) to factorise (see BENCHMARKS.md, "Where a step's time goes").
+//!
+//! The root link is free (6 DOF); every other link turns on one hinge about an axis
+//! fixed in its parent's joint frame. A joint of k DOF is k hinge links, the first
+//! k - 1 of them small virtual links at the joint centre (see `crate::world`).
+//!
+//! One step of `dt` is semi-implicit (symplectic) Euler, as ODE's and rapier's:
+//! the accelerations from the ABA, then `q' += q'' dt`, then `q += q' dt`. Each
+//! hinge's PD spring and damper (the motor) is implicit in the hinge's own
+//! coordinate: the torque is `k (rest - q(t+dt)) - c q'(t+dt)`, which adds
+//! `c dt + k dt²` to the hinge's articulated inertia D (Featherstone's `D_i`; as
+//! MuJoCo's implicit joint damping). So a motor is stable at any stiffness, as the
+//! paper's ODE motors are. External forces (the drag) are explicit.
+//!
+//! Joint limits: a hinge that would pass a limit in this step at its present rate
+//! gets, for this step, an implicit spring to the limit far stiffer than the body
+//! (see `LIMIT_STIFFNESS`), so it ends the step on the limit and the stop's torque
+//! acts on parent and child alike (momentum is kept, as by any joint torque).
+use super::spatial::{Inertia, Spatial};
+use glam::{Mat3, Quat, Vec3};
+
+/// Stiffness of a joint limit's implicit spring, in units of the joint's
+/// articulated inertia over dt² (so the stop is as stiff for every link and step).
+pub const LIMIT_STIFFNESS: f32 = 1000.0;
+
+/// One link of the tree as built: its hinge to the parent and its mass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkSpec {
+    /// Parent link (an earlier index); `None` only for the root, link 0.
+    pub parent: Option<usize>,
+    /// The hinge's centre in the parent's frame.
+    pub anchor: Vec3,
+    /// The joint frame's orientation in the parent's frame (at angle 0).
+    pub frame: Quat,
+    /// The hinge axis in the joint frame (unit).
+    pub axis: Vec3,
+    /// This link's centre in the joint frame after the hinge's rotation (the link's
+    /// own frame is the joint frame turned by the hinge).
+    pub offset: Vec3,
+    pub mass: f32,
+    /// Principal moments of inertia about the centre, in the link's frame.
+    pub inertia: Vec3,
+    /// `[min, max]` of the hinge angle, if limited.
+    pub limits: Option<(f32, f32)>,
+}
+
+/// The state of one link in world axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkState {
+    /// Centre of mass.
+    pub position: Vec3,
+    pub rotation: Quat,
+    /// Velocity of the centre.
+    pub linvel: Vec3,
+    pub angvel: Vec3,
+}
+
+/// A hinge's spring and damper for the next step: `k (rest - q) - c q'`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spring {
+    pub stiffness: f32,
+    pub rest: f32,
+    pub damping: f32,
+}
+
+/// Per-link work space of one step (kept to avoid allocation in the step loop).
+#[derive(Clone, Copy)]
+struct Scratch {
+    /// Motion subspace of the hinge about O.
+    s: Spatial,
+    /// Spatial velocity about O.
+    v: Spatial,
+    /// Velocity-product acceleration `v x s q'`.
+    c: Spatial,
+    /// The link's own spatial inertia and bias force (pass 1).
+    rigid: Inertia,
+    bias: Spatial,
+    /// Articulated inertia and bias force (pass 2).
+    ia: Inertia,
+    pa: Spatial,
+    /// The limit this hinge is held at in this step, if any.
+    stop: Option<f32>,
+    qdd: f32,
+    /// `U = IA s`, `D = s^T U + c dt + k dt²`, `u = tau - s^T pA`.
+    u_vec: Spatial,
+    d: f32,
+    u: f32,
+    /// Spatial acceleration.
+    a: Spatial,
+}
+
+/// A free-floating tree of hinged rigid links.
+#[derive(Clone)]
+pub struct Articulation {
+    links: Vec<LinkSpec>,
+    /// Hinge angles and rates (index 0, the root, unused).
+    q: Vec<f32>,
+    qd: Vec<f32>,
+    /// The root's pose and velocity (world).
+    root: LinkState,
+    /// Every link's state, kept up to date with `q`, `qd` and the root.
+    states: Vec<LinkState>,
+    /// World hinge point and axis per link, as of the last kinematics update.
+    hinge_point: Vec<Vec3>,
+    hinge_axis: Vec<Vec3>,
+    springs: Vec<Spring>,
+    /// External force and torque (at the centre, world) per link for the next step.
+    external: Vec<(Vec3, Vec3)>,
+    scratch: Vec<Scratch>,
+}
+
+impl Articulation {
+    /// A tree of `links` (link 0 the root, each parent before its children) with the
+    /// root at `position`, `rotation`, every hinge at 0 and everything at rest.
+    pub fn new(links: Vec<LinkSpec>, position: Vec3, rotation: Quat) -> Articulation {
+        let n = links.len();
+        assert!(n > 0 && links[0].parent.is_none(), "link 0 is the root");
+        for (i, l) in links.iter().enumerate().skip(1) {
+            assert!(matches!(l.parent, Some(p) if p < i), "parents come first");
+        }
+        let rest = LinkState {
+            position,
+            rotation,
+            linvel: Vec3::ZERO,
+            angvel: Vec3::ZERO,
+        };
+        let blank = Scratch {
+            s: Spatial::ZERO,
+            v: Spatial::ZERO,
+            c: Spatial::ZERO,
+            rigid: Inertia::rigid(0.0, Vec3::ZERO, Mat3::ZERO),
+            bias: Spatial::ZERO,
+            ia: Inertia::rigid(0.0, Vec3::ZERO, Mat3::ZERO),
+            pa: Spatial::ZERO,
+            stop: None,
+            qdd: 0.0,
+            u_vec: Spatial::ZERO,
+            d: 0.0,
+            u: 0.0,
+            a: Spatial::ZERO,
+        };
+        let mut a = Articulation {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            root: rest,
+            states: vec![rest; n],
+            hinge_point: vec![Vec3::ZERO; n],
+            hinge_axis: vec![Vec3::ZERO; n],
+            springs: vec![Spring::default(); n],
+            external: vec![(Vec3::ZERO, Vec3::ZERO); n],
+            scratch: vec![blank; n],
+            links,
+        };
+        a.update_kinematics();
+        a
+    }
+
+    pub fn len(&self) -> usize {
+        self.links.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.links.is_empty()
+    }
+
+    pub fn state(&self, i: usize) -> &LinkState {
+        &self.states[i]
+    }
+
+    /// Hinge angle of link `i` (0 for the root).
+    pub fn angle(&self, i: usize) -> f32 {
+        self.q[i]
+    }
+
+    pub fn rate(&self, i: usize) -> f32 {
+        self.qd[i]
+    }
+
+    /// The hinge of link `i` now: its centre and axis (world).
+    pub fn hinge(&self, i: usize) -> (Vec3, Vec3) {
+        (self.hinge_point[i], self.hinge_axis[i])
+    }
+
+    pub fn set_spring(&mut self, i: usize, spring: Spring) {
+        self.springs[i] = spring;
+    }
+
+    /// Force and torque (world, at the centre) on link `i` during the next step.
+    pub fn set_external(&mut self, i: usize, force: Vec3, torque: Vec3) {
+        self.external[i] = (force, torque);
+    }
+
+    pub fn external(&self, i: usize) -> (Vec3, Vec3) {
+        self.external[i]
+    }
+
+    /// Moves the whole body rigidly: by `dx`, then adds the velocity field
+    /// `dv + dw × (x - about)` to every link. Hinge rates are unchanged.
+    pub fn add_rigid_motion(&mut self, dx: Vec3, dv: Vec3, dw: Vec3, about: Vec3) {
+        self.root.position += dx;
+        self.root.linvel += dv + dw.cross(self.root.position - about);
+        self.root.angvel += dw;
+        self.update_kinematics();
+    }
+
+    /// Sets the whole body moving rigidly: the root's centre with `linvel`, every
+    /// link turning with `angvel`; hinges at rest.
+    pub fn set_rigid_velocity(&mut self, linvel: Vec3, angvel: Vec3) {
+        self.root.linvel = linvel;
+        self.root.angvel = angvel;
+        self.qd.fill(0.0);
+        self.update_kinematics();
+    }
+
+    /// The limit hinge `i` would pass in this step at the rate `qd`, if any.
+    fn limit_hit(&self, i: usize, qd: f32, dt: f32) -> Option<f32> {
+        let (lo, hi) = self.links[i].limits?;
+        let next = self.q[i] + qd * dt;
+        if next > hi {
+            Some(hi)
+        } else if next < lo {
+            Some(lo)
+        } else {
+            None
+        }
+    }
+
+    /// Poses and velocities of every link from the root's and the hinges'.
+    fn update_kinematics(&mut self) {
+        self.states[0] = self.root;
+        for i in 1..self.links.len() {
+            let l = &self.links[i];
+            let p = self.states[l.parent.unwrap_or(0)];
+            let joint_rot = p.rotation * l.frame;
+            let point = p.position + p.rotation * l.anchor;
+            let axis = joint_rot * l.axis;
+            let rotation = (joint_rot * Quat::from_axis_angle(l.axis, self.q[i])).normalize();
+            let position = point + rotation * l.offset;
+            let angvel = p.angvel + axis * self.qd[i];
+            let linvel = p.linvel
+                + p.angvel.cross(position - p.position)
+                + (axis * self.qd[i]).cross(position - point);
+            self.hinge_point[i] = point;
+            self.hinge_axis[i] = axis;
+            self.states[i] = LinkState {
+                position,
+                rotation,
+                linvel,
+                angvel,
+            };
+        }
+    }
+
+    /// One step of `dt`. Returns false (and leaves the state alone) when the root's
+    /// articulated inertia cannot be inverted.
+    pub fn step(&mut self, dt: f32) -> bool {
+        let n = self.links.len();
+        let o = self.root.position;
+        // Pass 1, outwards: velocities, velocity-product terms, bias forces.
+        for i in 0..n {
+            let st = self.states[i];
+            let l = &self.links[i];
+            let r = st.position - o;
+            let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
+            let rot = Mat3::from_quat(st.rotation);
+            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
+            let inertia = Inertia::rigid(l.mass, r, ic);
+            let (f, t) = self.external[i];
+            let f_ext = Spatial::new(t + r.cross(f), f);
+            let pa = v.cross_force(inertia.apply(v)) - f_ext;
+            let (s, c) = if i == 0 {
+                (Spatial::ZERO, Spatial::ZERO)
+            } else {
+                let axis = self.hinge_axis[i];
+                let s = Spatial::new(axis, (self.hinge_point[i] - o).cross(axis));
+                (s, v.cross_motion(s.scale(self.qd[i])))
+            };
+            let sc = &mut self.scratch[i];
+            sc.s = s;
+            sc.v = v;
+            sc.c = c;
+            sc.rigid = inertia;
+            sc.bias = pa;
+            sc.stop = None;
+        }
+        for i in 1..n {
+            self.scratch[i].stop = self.limit_hit(i, self.qd[i], dt);
+        }
+        // Passes 2 and 3; again if a hinge not held at a limit would pass it.
+        let mut a0 = Spatial::ZERO;
+        for attempt in 0..2 {
+            match self.accelerations(dt) {
+                Some(a) => a0 = a,
+                None => return false,
+            }
+            if attempt == 1 {
+                break;
+            }
+            let mut again = false;
+            for i in 1..n {
+                let sc = self.scratch[i];
+                if sc.stop.is_none() {
+                    let stop = self.limit_hit(i, self.qd[i] + sc.qdd * dt, dt);
+                    again |= stop.is_some();
+                    self.scratch[i].stop = stop;
+                }
+            }
+            if !again {
+                break;
+            }
+        }
+        for i in 1..n {
+            // Semi-implicit Euler.
+            let qd = self.qd[i] + self.scratch[i].qdd * dt;
+            self.qd[i] = qd;
+            self.q[i] += qd * dt;
+        }
+        // The root: a0 is the spatial acceleration about O, which is the root's centre
+        // now, so the centre's acceleration is a0.lin + w × v.
+        let root = &mut self.root;
+        let accel = a0.lin + root.angvel.cross(root.linvel);
+        root.angvel += a0.ang * dt;
+        root.linvel += accel * dt;
+        root.position += root.linvel * dt;
+        root.rotation = (Quat::from_scaled_axis(root.angvel * dt) * root.rotation).normalize();
+        self.update_kinematics();
+        true
+    }
+
+    /// ABA passes 2 (inwards: articulated inertias and bias forces) and 3 (outwards:
+    /// accelerations, into `scratch[i].qdd`). Returns the root's acceleration, or
+    /// `None` if its articulated inertia cannot be inverted.
+    fn accelerations(&mut self, dt: f32) -> Option<Spatial> {
+        let n = self.links.len();
+        for sc in &mut self.scratch {
+            sc.ia = sc.rigid;
+            sc.pa = sc.bias;
+        }
+        for i in (1..n).rev() {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let spring = self.springs[i];
+            let sc = self.scratch[i];
+            let u_vec = sc.ia.apply(sc.s);
+            let d0 = sc.s.dot(u_vec);
+            let (q, qd) = (self.q[i], self.qd[i]);
+            let mut implicit = spring.damping * dt + spring.stiffness * dt * dt;
+            let mut tau = spring.stiffness * (spring.rest - q - qd * dt) - spring.damping * qd;
+            if let Some(stop) = sc.stop {
+                // A stiff implicit spring to the limit, LIMIT_STIFFNESS times the joint's
+                // articulated inertia: the hinge ends the step (nearly) on the limit,
+                // and the stop's torque reaches the whole tree like any joint torque.
+                let kappa = LIMIT_STIFFNESS * d0;
+                implicit += kappa;
+                tau += kappa / (dt * dt) * (stop - q - qd * dt);
+            }
+            let d = d0 + implicit;
+            let u = tau - sc.s.dot(sc.pa);
+            let ia = sc.ia.minus_outer(u_vec, d);
+            let pa = sc.pa + ia.apply(sc.c) + u_vec.scale(u / d);
+            let sc = &mut self.scratch[i];
+            sc.u_vec = u_vec;
+            sc.d = d;
+            sc.u = u;
+            let p = &mut self.scratch[parent];
+            p.ia.add(&ia);
+            p.pa += pa;
+        }
+        let a0 = self.scratch[0]
+            .ia
+            .solve(Spatial::ZERO - self.scratch[0].pa)?;
+        self.scratch[0].a = a0;
+        for i in 1..n {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let sc = self.scratch[i];
+            let a = self.scratch[parent].a + sc.c;
+            let qdd = (sc.u - sc.u_vec.dot(a)) / sc.d;
+            self.scratch[i].a = a + sc.s.scale(qdd);
+            self.scratch[i].qdd = qdd;
+        }
+        Some(a0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain of `n` unit rods along z on x hinges (alternating with y).
+    fn chain(n: usize) -> Vec<LinkSpec> {
+        (0..n)
+            .map(|i| LinkSpec {
+                parent: i.checked_sub(1),
+                anchor: Vec3::new(0.0, 0.0, 0.5),
+                frame: Quat::IDENTITY,
+                axis: if i % 2 == 0 { Vec3::X } else { Vec3::Y },
+                offset: Vec3::new(0.0, 0.0, 0.5),
+                mass: 1.0 + i as f32 * 0.3,
+                inertia: Vec3::new(0.09, 0.09, 0.01),
+                limits: None,
+            })
+            .collect()
+    }
+
+    fn energy(a: &Articulation) -> f32 {
+        (0..a.len())
+            .map(|i| {
+                let s = a.state(i);
+                let l = &a.links[i];
+                let w = s.rotation.inverse() * s.angvel;
+                0.5 * l.mass * s.linvel.length_squared() + 0.5 * (l.inertia * w * w).element_sum()
+            })
+            .sum()
+    }
+
+    fn momentum(a: &Articulation) -> (Vec3, Vec3) {
+        let mut p = Vec3::ZERO;
+        let mut l = Vec3::ZERO;
+        for i in 0..a.len() {
+            let s = a.state(i);
+            let spec = &a.links[i];
+            let rot = Mat3::from_quat(s.rotation);
+            let ic = rot * Mat3::from_diagonal(spec.inertia) * rot.transpose();
+            p += s.linvel * spec.mass;
+            l += ic * s.angvel + s.position.cross(s.linvel * spec.mass);
+        }
+        (p, l)
+    }
+
+    #[test]
+    fn the_root_link_hangs_its_children_by_their_hinges() {
+        let a = Articulation::new(chain(3), Vec3::ZERO, Quat::IDENTITY);
+        assert!((a.state(1).position - Vec3::new(0.0, 0.0, 1.0)).length() < 1e-6);
+        assert!((a.state(2).position - Vec3::new(0.0, 0.0, 2.0)).length() < 1e-6);
+        assert_eq!(a.hinge(2).0, Vec3::new(0.0, 0.0, 1.5));
+    }
+
+    #[test]
+    fn a_hinge_turns_its_child_by_the_right_hand_rule() {
+        let mut a = Articulation::new(chain(2), Vec3::ZERO, Quat::IDENTITY);
+        a.q[1] = std::f32::consts::FRAC_PI_2;
+        a.update_kinematics();
+        // Link 1 turns about +y, which turns +z to +x.
+        let p = a.state(1).position;
+        assert!((p - Vec3::new(0.5, 0.0, 0.5)).length() < 1e-6, "{p}");
+    }
+
+    #[test]
+    fn a_free_chain_keeps_its_momentum_and_energy() {
+        let mut a = Articulation::new(chain(5), Vec3::ZERO, Quat::IDENTITY);
+        for i in 1..5 {
+            a.qd[i] = if i % 2 == 0 { 1.5 } else { -1.0 };
+        }
+        a.root.angvel = Vec3::new(0.2, -0.1, 0.4);
+        a.root.linvel = Vec3::new(0.3, 0.0, -0.2);
+        a.update_kinematics();
+        let (p0, _) = momentum(&a);
+        let e0 = energy(&a);
+        let c0 = {
+            let m: f32 = a.links.iter().map(|l| l.mass).sum();
+            (0..5)
+                .map(|i| a.state(i).position * a.links[i].mass)
+                .sum::<Vec3>()
+                / m
+        };
+        let l0 = {
+            let (_, l) = momentum(&a);
+            l - c0.cross(p0)
+        };
+        for _ in 0..2000 {
+            assert!(a.step(0.001));
+        }
+        let (p1, l1_o) = momentum(&a);
+        let m: f32 = a.links.iter().map(|l| l.mass).sum();
+        let c1 = (0..5)
+            .map(|i| a.state(i).position * a.links[i].mass)
+            .sum::<Vec3>()
+            / m;
+        let l1 = l1_o - c1.cross(p1);
+        assert!((p1 - p0).length() < 2e-3 * p0.length(), "{p0} -> {p1}");
+        assert!((l1 - l0).length() < 2e-2 * l0.length(), "{l0} -> {l1}");
+        let e1 = energy(&a);
+        assert!((e1 - e0).abs() < 0.02 * e0, "energy {e0} -> {e1}");
+    }
+
+    fn hold(dt: f32, steps: usize) -> Articulation {
+        let mut a = Articulation::new(chain(3), Vec3::ZERO, Quat::IDENTITY);
+        for i in 1..3 {
+            let spring = Spring {
+                stiffness: 1e6,
+                rest: 0.5,
+                damping: 1e3,
+            };
+            a.set_spring(i, spring);
+        }
+        for _ in 0..steps {
+            assert!(a.step(dt));
+        }
+        a
+    }
+
+    #[test]
+    fn a_stiff_motor_holds_its_rest_angle_at_a_large_step() {
+        let a = hold(0.05, 200);
+        for i in 1..3 {
+            assert!((a.angle(i) - 0.5).abs() < 1e-3, "{}", a.angle(i));
+            assert!(a.rate(i).abs() < 1e-3);
+        }
+    }
+
+    #[test]
+    fn a_motor_keeps_the_momentum_of_a_free_body_to_first_order() {
+        // The motor's torque is internal. Semi-implicit Euler in reduced coordinates
+        // keeps momentum only to first order in dt (the world restores it after each
+        // step, see `crate::world`), so the error shrinks with the step.
+        let drift = |dt: f32| {
+            let mut a = Articulation::new(chain(3), Vec3::ZERO, Quat::IDENTITY);
+            for i in 1..3 {
+                let spring = Spring {
+                    stiffness: 100.0,
+                    rest: 0.5,
+                    damping: 1.0,
+                };
+                a.set_spring(i, spring);
+            }
+            let (mut worst, mut scale) = (0.0f32, 0.0f32);
+            for _ in 0..(0.5 / dt) as usize {
+                a.step(dt);
+                let (p, _) = momentum(&a);
+                let moving: f32 = (0..3)
+                    .map(|i| a.state(i).linvel.length() * a.links[i].mass)
+                    .sum();
+                worst = worst.max(p.length());
+                scale = scale.max(moving);
+            }
+            worst / scale
+        };
+        let (coarse, fine) = (drift(1e-3), drift(1e-4));
+        assert!(fine < 0.01, "{fine}");
+        assert!(fine < coarse * 0.3, "{coarse} -> {fine}");
+    }
+
+    #[test]
+    fn a_limit_stops_the_hinge() {
+        let mut specs = chain(2);
+        specs[1].limits = Some((-0.3, 0.3));
+        let mut a = Articulation::new(specs, Vec3::ZERO, Quat::IDENTITY);
+        a.set_spring(
+            1,
+            Spring {
+                stiffness: 100.0,
+                rest: 2.0,
+                damping: 1.0,
+            },
+        );
+        // The spring pulls far past the limit; the stop holds it there, passing it
+        // at most by the one step it takes to see it coming.
+        let mut worst = 0.0f32;
+        for _ in 0..100 {
+            a.step(0.05);
+            worst = worst.max(a.angle(1));
+        }
+        assert!(worst < 0.3 + 0.02, "{worst}");
+        assert!((a.angle(1) - 0.3).abs() < 2e-3, "{}", a.angle(1));
+    }
+}
