@@ -2,7 +2,7 @@
 // The `bench` command for the WebAssembly build under Node (contract):
 //   npm run --silent bench -- [--creature FILE] [--evals N] [--steps N]
 // Times whole evaluations (500 steps, dt 0.05) of one creature, each in a fresh
-// world, after a warm-up (fresh instances run slower at first), and prints the
+// world, after a warm-up of at least 1 s (fresh instances run slower at first), and prints the
 // `evoswim bench` fields as one JSON object on the last line of stdout.
 import { UsageError, runCli, parseFlags, parseSteps } from './lib/args.mjs';
 import { readCreature } from './lib/files.mjs';
@@ -24,7 +24,10 @@ async function main(argv) {
   } catch (e) {
     throw new UsageError(file, e instanceof Error ? e.message : String(e));
   }
-  for (let i = 0; i < 5; i++) pkg.swim_json(text, steps, 0.05);
+  // Warm up until V8 has tiered the module up to its optimising compiler: at least
+  // 5 runs and 1 s (measured: 5 runs alone left the first timed runs ~25% slower).
+  const warmStart = performance.now();
+  for (let i = 0; i < 5 || performance.now() - warmStart < 1000; i++) pkg.swim_json(text, steps, 0.05);
   const start = performance.now();
   for (let i = 0; i < evals; i++) pkg.swim_json(text, steps, 0.05);
   const seconds = (performance.now() - start) / 1000;

@@ -59,6 +59,29 @@ fn main() {
                 ..base.clone()
             },
         ),
+        (
+            "no limits dt .01",
+            WorldSettings {
+                joint_limits: false,
+                dt: 0.01,
+                ..base.clone()
+            },
+        ),
+        (
+            "rapier",
+            WorldSettings {
+                engine: sim_core::physics::EngineKind::Rapier,
+                ..base.clone()
+            },
+        ),
+        (
+            "rapier dt .01",
+            WorldSettings {
+                engine: sim_core::physics::EngineKind::Rapier,
+                dt: 0.01,
+                ..base.clone()
+            },
+        ),
     ];
     for (name, ws) in cases {
         let mut s = Swimmer::new(&g, &ws);

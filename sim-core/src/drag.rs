@@ -12,6 +12,7 @@
 //! - The paper writes w^2; we use |w| w so the torque always opposes the rotation.
 //!
 //! [`limited_drag`] applies this over a time step without ever reversing a velocity.
+use crate::exact::length;
 use core::f32::consts::PI;
 use glam::Vec3;
 
@@ -61,7 +62,7 @@ impl DragCoefficients {
 
     /// Equation 2's coefficient rho A for a velocity `v` in local axes.
     pub fn linear_coefficient(&self, v: Vec3) -> f32 {
-        let speed = v.length();
+        let speed = length(v);
         let sin_theta = if speed > 0.0 {
             ((v.x * v.x + v.y * v.y).sqrt() / speed).min(1.0)
         } else {
@@ -73,7 +74,12 @@ impl DragCoefficients {
 
     /// Equations 2 and 9 as written: force and torque in local axes.
     pub fn raw(&self, v: Vec3, w: Vec3) -> (Vec3, Vec3) {
-        let force = -self.linear_coefficient(v) * v.length() * v;
+        self.raw_with(self.linear_coefficient(v), v, w)
+    }
+
+    /// As `raw`, given equation 2's coefficient for `v`.
+    fn raw_with(&self, c: f32, v: Vec3, w: Vec3) -> (Vec3, Vec3) {
+        let force = -c * length(v) * v;
         let torque = -self.angular * w.abs() * w;
         (force, torque)
     }
@@ -110,9 +116,9 @@ pub fn limited_drag(
     parts: usize,
 ) -> (Vec3, Vec3) {
     let share = parts.max(1) as f32;
-    let (force, torque) = coef.raw(v, w);
     let c = coef.linear_coefficient(v);
-    let x = c * v.length() * dt / mass;
+    let (force, torque) = coef.raw_with(c, v, w);
+    let x = c * length(v) * dt / mass;
     let force = force / (1.0 + share * x);
     let xa = coef.angular * w.abs() * dt / inertia;
     let torque = torque / (Vec3::ONE + share * xa);

@@ -10,6 +10,7 @@ pub mod controller;
 pub mod development;
 pub mod drag;
 pub mod error;
+pub mod exact;
 pub mod files;
 pub mod fitness;
 pub mod follow;

@@ -141,6 +141,9 @@ pub struct Swimmer {
     pub(crate) targets: Vec<f32>,
     /// Per body part, the drag force and torque applied in the last step (world).
     pub(crate) drags: Vec<(Vec3, Vec3)>,
+    /// The centre of mass, its velocity and angular momentum that the momentum laws
+    /// gave the body in the last step (what the next step starts from), if they ran.
+    laws: Option<Momentum>,
     total_mass: f32,
     steps: u32,
     fitness: StraightFitness,
@@ -226,6 +229,7 @@ impl Swimmer {
             motors,
             targets,
             drags: vec![(Vec3::ZERO, Vec3::ZERO); n],
+            laws: None,
             total_mass,
             steps: 0,
             fitness: StraightFitness::new(Vec3::ZERO),
@@ -367,13 +371,23 @@ impl Swimmer {
         let (l, inertia) = self.angular_momentum(want_x);
         let dw = inertia.inverse() * (want_l - l);
         if !(dv.is_finite() && dx.is_finite() && dw.is_finite()) {
+            self.laws = None;
             return;
         }
         self.engine.add_rigid_motion(dx, dv, dw, want_x);
+        self.laws = Some(Momentum {
+            com: want_x,
+            velocity: want_v,
+            angular: want_l,
+        });
     }
 
-    /// The centre of mass, its velocity and the angular momentum about it.
+    /// The centre of mass, its velocity and the angular momentum about it: as the
+    /// last step's momentum laws set them, or measured.
     fn momentum(&self) -> Momentum {
+        if let Some(m) = self.laws {
+            return m;
+        }
         let (com, velocity) = self.measure_com();
         let angular = self.angular_momentum(com).0;
         Momentum {
@@ -434,7 +448,7 @@ impl Swimmer {
                     "body part {i} has a non-finite position or velocity"
                 ));
             }
-            let speed = v.length();
+            let speed = crate::exact::length(v);
             if speed > BLOW_UP_SPEED {
                 return Some(format!(
                     "body part {i} moves at {speed:.0} m/s, over {BLOW_UP_SPEED} m/s"
@@ -543,6 +557,7 @@ impl Swimmer {
     /// turning with `angvel` about the root's centre. For tests and pushes.
     pub fn push(&mut self, linvel: Vec3, angvel: Vec3) {
         self.engine.set_rigid_velocity(linvel, angvel);
+        self.laws = None;
         let (x, v) = self.measure_com();
         self.com = x;
         self.com_velocity = v;

@@ -224,7 +224,7 @@ describe('the gallery, export and import in Chromium', () => {
   let exported = null;
 
   it('exports the genome at a known step; the native CLI swims it to the same distance and fitness', async () => {
-    await choose('swimmer-seed3');
+    await choose('swimmer-seed8');
     const steps = await pauseAt(30);
     const m = await measured();
     assert.equal(m.steps, steps);
@@ -238,17 +238,17 @@ describe('the gallery, export and import in Chromium', () => {
 
     const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-genome').click()]);
     const file = join(tmp, download.suggestedFilename());
-    assert.match(download.suggestedFilename(), /^evoswim-swimmer-seed3-\d+-steps\.json$/);
+    assert.match(download.suggestedFilename(), /^evoswim-swimmer-seed8-\d+-steps\.json$/);
     await download.saveAs(file);
     const text = readFileSync(file, 'utf8');
     assert.doesNotMatch(text, /NaN|Infinity/);
     const g = JSON.parse(text);
-    assert.equal(withoutProvenance(text), withoutProvenance(read('creatures/swimmer-seed3.json')));
+    assert.equal(withoutProvenance(text), withoutProvenance(read('creatures/swimmer-seed8.json')));
     // The provenance keeps how it was made and adds what the page measured.
-    assert.equal(g.provenance.made_by, 'evoswim evolve --seed 3 --population 100 --generations 100 --steps 500');
+    assert.equal(g.provenance.made_by, 'evoswim evolve --seed 8 --population 100 --generations 100 --steps 500');
     assert.equal(g.provenance.seed, 3);
     assert.deepEqual(g.provenance.page.measured, { mode: 'swim', steps, dt: 0.05, distance: m.distance, fitness: m.fitness, blew_up: false, drag: 'consistent' });
-    assert.equal(g.provenance.page.source, 'gallery: swimmer-seed3');
+    assert.equal(g.provenance.page.source, 'gallery: swimmer-seed8');
     assert.equal(g.provenance.page.check_with, `evoswim swim --creature FILE --steps ${steps} --dt 0.05`);
 
     // The native CLI, at the page's step count: the same doubles.
@@ -265,9 +265,9 @@ describe('the gallery, export and import in Chromium', () => {
     assert.ok(exported, 'the export test ran first');
     await page.getByTestId('import-genome').setInputFiles(exported.file);
     await waitFor('the import is shown', (t) => window.__evoswim.genome() === t, exported.text);
-    assert.equal(withoutProvenance(await hook('genome')), withoutProvenance(read('creatures/swimmer-seed3.json')));
+    assert.equal(withoutProvenance(await hook('genome')), withoutProvenance(read('creatures/swimmer-seed8.json')));
     assert.equal(await errorText(), '');
-    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', /Imported evoswim-swimmer-seed3-\d+-steps\.json/);
+    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', /Imported evoswim-swimmer-seed8-\d+-steps\.json/);
     // It carries the page's provenance, so it is not the gallery's file: nothing is marked.
     assert.equal(await hook('gallery'), null);
     assert.deepEqual((await marks()).filter(([, p]) => p === 'true'), []);

@@ -105,7 +105,7 @@ describe('the page in Chromium', () => {
     assert.ok(parts >= 3 && parts <= 10, `body parts ${parts}`);
     const note = (await page.getByTestId('creature-note').textContent()) ?? '';
     // The gallery's default creature (public/gallery.json), or the fallbacks.
-    assert.match(note, /Swimmer, seed 3|reference|random creature/i);
+    assert.match(note, /Swimmer, seed 8|reference|random creature/i);
     // Every request the page made was served (the reference may be absent for now).
     const failed = server.requests.filter(([status, path]) => status !== 200 && !path.endsWith('creatures/reference.json'));
     assert.deepEqual(failed, []);
@@ -168,7 +168,7 @@ describe('the page in Chromium', () => {
     const other = await context.newPage();
     const errors = [];
     other.on('pageerror', (err) => errors.push(err.message));
-    await other.route('**/creatures/swimmer-seed3.json', (route) =>
+    await other.route('**/creatures/swimmer-seed8.json', (route) =>
       route.fulfill({ status: 200, contentType: 'application/json', body: '{"format": "not-a-genome"}' }),
     );
     try {
@@ -178,7 +178,7 @@ describe('the page in Chromium', () => {
       assert.equal(await error.isVisible(), true);
       assert.equal(await error.getAttribute('role'), 'alert');
       const text = (await error.textContent()) ?? '';
-      assert.match(text, /^creatures\/swimmer-seed3\.json: \S/);
+      assert.match(text, /^creatures\/swimmer-seed8\.json: \S/);
       assert.doesNotMatch(text, /\n/);
       assert.match((await other.getByTestId('creature-note').textContent()) ?? '', /random creature/);
       assert.deepEqual(errors, []);

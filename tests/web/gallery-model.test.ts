@@ -13,7 +13,7 @@ describe('public/gallery.json', () => {
 
   it('lists every shipped creature, a follower with its path, and a default', () => {
     expect(gallery.items.map((i) => i.file).sort()).toEqual(
-      ['reference', 's-curve-follower', 'swimmer-seed1', 'swimmer-seed2', 'swimmer-seed3'].map((n) => `creatures/${n}.json`),
+      ['reference', 's-curve-follower', 'swimmer-seed1', 'swimmer-seed2', 'swimmer-seed8'].map((n) => `creatures/${n}.json`),
     );
     for (const item of gallery.items) {
       expect(existsSync(new URL(item.file, PUBLIC)), item.file).toBe(true);
@@ -57,9 +57,9 @@ describe('parseGallery', () => {
 
 describe('originOf', () => {
   it('reads a stage-1 swimmer, a follower (its stage-2 record) and a random body', () => {
-    expect(originOf(provenanceOf(read('creatures/swimmer-seed3.json')), null)).toEqual({
-      seed: 3,
-      madeBy: 'evoswim evolve --seed 3 --population 100 --generations 100 --steps 500',
+    expect(originOf(provenanceOf(read('creatures/swimmer-seed8.json')), null)).toEqual({
+      seed: 8,
+      madeBy: 'evoswim evolve --seed 8 --population 100 --generations 100 --steps 500',
       how: 'evolved (stage 1)',
     });
     const f = originOf(provenanceOf(read('creatures/s-curve-follower.json')), null);

@@ -20,6 +20,7 @@
 //! (see `LIMIT_STIFFNESS`), so it ends the step on the limit and the stop's torque
 //! acts on parent and child alike (momentum is kept, as by any joint torque).
 use super::spatial::{Inertia, Spatial};
+use crate::exact::from_scaled_axis;
 use glam::{Mat3, Quat, Vec3};
 
 /// Stiffness of a joint limit's implicit spring, in units of the joint's
@@ -200,10 +201,15 @@ impl Articulation {
     /// Moves the whole body rigidly: by `dx`, then adds the velocity field
     /// `dv + dw × (x - about)` to every link. Hinge rates are unchanged.
     pub fn add_rigid_motion(&mut self, dx: Vec3, dv: Vec3, dw: Vec3, about: Vec3) {
-        self.root.position += dx;
-        self.root.linvel += dv + dw.cross(self.root.position - about);
-        self.root.angvel += dw;
-        self.update_kinematics();
+        // A rigid motion leaves the hinges alone: move every link's state directly
+        // instead of redoing the kinematics.
+        for (st, point) in self.states.iter_mut().zip(&mut self.hinge_point) {
+            st.position += dx;
+            st.linvel += dv + dw.cross(st.position - about);
+            st.angvel += dw;
+            *point += dx;
+        }
+        self.root = self.states[0];
     }
 
     /// Sets the whole body moving rigidly: the root's centre with `linvel`, every
@@ -325,7 +331,7 @@ impl Articulation {
         root.angvel += a0.ang * dt;
         root.linvel += accel * dt;
         root.position += root.linvel * dt;
-        root.rotation = (Quat::from_scaled_axis(root.angvel * dt) * root.rotation).normalize();
+        root.rotation = (from_scaled_axis(root.angvel * dt) * root.rotation).normalize();
         self.update_kinematics();
         true
     }

@@ -9,7 +9,7 @@ export const GALLERY_VERSION = 1;
 export interface GalleryItem {
   /** Stable name, also `?creature=<id>` in the URL. */
   id: string;
-  /** The genome file, relative to the site (e.g. `creatures/swimmer-seed3.json`). */
+  /** The genome file, relative to the site (e.g. `creatures/swimmer-seed8.json`). */
   file: string;
   name: string;
   /** A swimmer swims straight; a follower swims its `path` with its brain on. */

@@ -117,7 +117,7 @@ export interface Measured {
   meanDmin?: number;
 }
 
-/** Where the creature shown came from, for the provenance (e.g. "gallery: swimmer-seed3"). */
+/** Where the creature shown came from, for the provenance (e.g. "gallery: swimmer-seed8"). */
 export interface ExportContext {
   source: string;
   measured: Measured;
