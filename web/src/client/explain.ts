@@ -212,6 +212,13 @@ export const EXPLAIN_HTML = `
   <h3 id="explain-departures-h">6. Where evoswim departs from the paper, and why</h3>
   <ul>
     <li>
+      <strong>The physics engine is our own.</strong> The paper used ODE's articulated bodies. evoswim steps the same kind
+      of body (joint angles, no gaps at the joints) with Featherstone's articulated-body algorithm, whose cost grows only
+      in proportion to the number of joints: a step of a 5-part creature takes a few microseconds, so the paper's hours
+      of evolution take seconds here. The motors and joint limits are springs solved implicitly inside it, so they stay
+      steady at the paper's step of 0.05 s.
+    </li>
+    <li>
       <strong>The hemisphere torque uses the dimensionally consistent <var>l</var>³, not the printed <var>l</var>².</strong> As printed, equations 6 to 8
       have the units of a force (newtons), not of a torque (newton metres): one factor of the lever arm is missing.
       The push on a half-sphere is <var>ρ</var> π <var>R</var>² (<var>ω l</var>)², and its torque is that push times
@@ -227,8 +234,9 @@ export const EXPLAIN_HTML = `
       step reverse a motion and tends to 1, the paper's drag unchanged, as the step shrinks.
     </li>
     <li>
-      <strong>Momentum is conserved.</strong> The physics engine (rapier, in reduced coordinates) does not conserve
-      momentum on its own: a flapping chain in empty space drifted 10 m in 25 s. After each step evoswim corrects the
+      <strong>Momentum is conserved.</strong> A body stepped in joint angles (reduced coordinates, as the paper's ODE
+      bodies and our own articulated-body engine are) does not conserve momentum on its own: with the first engine we
+      used, a flapping chain in empty space drifted 10 m in 25 s. After each step evoswim corrects the
       body's overall motion so that only the water's push changes it (<var>M</var> Δ<var>v</var> = <var>F</var> Δ<var>t</var>,
       Δ<var>L</var> = <var>T</var> Δ<var>t</var>); the joints' own motion is untouched.
     </li>
