@@ -61,6 +61,7 @@ impl MotorGains {
 mod tests {
     use super::*;
 
+    #[cfg(feature = "rapier")]
     #[test]
     fn capsule_matches_parry() {
         for (r, l) in [(0.1f32, 0.2f32), (0.25, 0.7), (0.4, 1.0)] {

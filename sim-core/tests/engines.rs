@@ -1,3 +1,4 @@
+#![cfg(feature = "rapier")]
 //! The two engines of `sim_core::physics` (our articulated-body algorithm and
 //! rapier's multibody) step the same creature to nearly the same motion: each checks
 //! the other's mechanics. They are not bit-identical (different arithmetic), so the

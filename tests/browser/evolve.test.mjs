@@ -14,7 +14,8 @@ import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const SETTINGS = { seed: 1, population: 10, generations: 100, steps: 60 };
+// Long enough (several seconds in the page) that the test can pause it mid-run.
+const SETTINGS = { seed: 1, population: 10, generations: 100, steps: 2000 };
 
 describe('stage 1 evolution in Chromium', () => {
   let server;

@@ -246,7 +246,7 @@ describe('the gallery, export and import in Chromium', () => {
     assert.equal(withoutProvenance(text), withoutProvenance(read('creatures/swimmer-seed8.json')));
     // The provenance keeps how it was made and adds what the page measured.
     assert.equal(g.provenance.made_by, 'evoswim evolve --seed 8 --population 100 --generations 100 --steps 500');
-    assert.equal(g.provenance.seed, 3);
+    assert.equal(g.provenance.seed, 8);
     assert.deepEqual(g.provenance.page.measured, { mode: 'swim', steps, dt: 0.05, distance: m.distance, fitness: m.fitness, blew_up: false, drag: 'consistent' });
     assert.equal(g.provenance.page.source, 'gallery: swimmer-seed8');
     assert.equal(g.provenance.page.check_with, `evoswim swim --creature FILE --steps ${steps} --dt 0.05`);

@@ -14,9 +14,9 @@ import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const EVOLVE = { seed: 4, population: 12, generations: 30, steps: 100 };
-// Long enough (several seconds in the page) that a reload lands mid-run on a loaded machine.
-const TRAIN = { seed: 3, population: 8, generations: 80, steps: 300 };
+// Both long enough (seconds in the page) that faults and reloads land mid-run.
+const EVOLVE = { seed: 4, population: 12, generations: 30, steps: 1000 };
+const TRAIN = { seed: 3, population: 8, generations: 80, steps: 1000 };
 
 function native(args) {
   assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);

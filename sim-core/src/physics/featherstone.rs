@@ -20,7 +20,7 @@
 //! (see `LIMIT_STIFFNESS`), so it ends the step on the limit and the stop's torque
 //! acts on parent and child alike (momentum is kept, as by any joint torque).
 use super::spatial::{Inertia, Spatial};
-use crate::exact::from_scaled_axis;
+use crate::exact::{from_scaled_axis, normalize};
 use glam::{Mat3, Quat, Vec3};
 
 /// Stiffness of a joint limit's implicit spring, in units of the joint's
@@ -243,7 +243,7 @@ impl Articulation {
             let joint_rot = p.rotation * l.frame;
             let point = p.position + p.rotation * l.anchor;
             let axis = joint_rot * l.axis;
-            let rotation = (joint_rot * Quat::from_axis_angle(l.axis, self.q[i])).normalize();
+            let rotation = normalize(joint_rot * Quat::from_axis_angle(l.axis, self.q[i]));
             let position = point + rotation * l.offset;
             let angvel = p.angvel + axis * self.qd[i];
             let linvel = p.linvel
@@ -331,7 +331,7 @@ impl Articulation {
         root.angvel += a0.ang * dt;
         root.linvel += accel * dt;
         root.position += root.linvel * dt;
-        root.rotation = (from_scaled_axis(root.angvel * dt) * root.rotation).normalize();
+        root.rotation = normalize(from_scaled_axis(root.angvel * dt) * root.rotation);
         self.update_kinematics();
         true
     }

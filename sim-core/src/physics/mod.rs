@@ -2,15 +2,17 @@
 //!
 //! - [`EngineKind::Featherstone`] (the default): our own articulated-body algorithm
 //!   in reduced coordinates ([`featherstone`]), O(links) a step.
-//! - [`EngineKind::Rapier`]: rapier3d's reduced-coordinate multibody
-//!   ([`rapier`]), which builds and factorises a dense mass matrix every step. It is
-//!   kept as an independent check of the first (`tests/engines.rs` steps the same
-//!   creatures in both) and for comparison in the benchmarks.
+//! - `EngineKind::Rapier` (cargo feature `rapier`, on by default, off in the wasm
+//!   build): rapier3d's reduced-coordinate multibody (`rapier`), which builds and
+//!   factorises a dense mass matrix every step. It is kept as an independent check
+//!   of the first (`tests/engines.rs` steps the same creatures in both) and for
+//!   comparison in the benchmarks.
 //!
 //! Both get the same [`Skeleton`]: the phenotype's parts, then the virtual links
 //! between the hinges of one joint, and one hinge per joint DOF. Bodies are indexed
 //! parts first, then virtual links; hinges in joint order, then DOF order.
 pub mod featherstone;
+#[cfg(feature = "rapier")]
 pub mod rapier;
 pub mod spatial;
 
@@ -23,6 +25,7 @@ use glam::{Quat, Vec3};
 pub enum EngineKind {
     #[default]
     Featherstone,
+    #[cfg(feature = "rapier")]
     Rapier,
 }
 
@@ -30,6 +33,7 @@ impl EngineKind {
     pub fn name(self) -> &'static str {
         match self {
             EngineKind::Featherstone => "featherstone",
+            #[cfg(feature = "rapier")]
             EngineKind::Rapier => "rapier",
         }
     }
@@ -37,6 +41,7 @@ impl EngineKind {
     pub fn from_name(name: &str) -> Option<EngineKind> {
         match name {
             "featherstone" => Some(EngineKind::Featherstone),
+            #[cfg(feature = "rapier")]
             "rapier" => Some(EngineKind::Rapier),
             _ => None,
         }
@@ -210,6 +215,7 @@ impl FeatherstoneBody {
 /// The body in one of the two engines.
 pub enum Engine {
     Featherstone(FeatherstoneBody),
+    #[cfg(feature = "rapier")]
     Rapier(Box<rapier::RapierBody>),
 }
 
@@ -217,6 +223,7 @@ impl Engine {
     pub fn new(kind: EngineKind, skeleton: &Skeleton, dt: f32, solver_iterations: usize) -> Engine {
         match kind {
             EngineKind::Featherstone => Engine::Featherstone(FeatherstoneBody::new(skeleton, dt)),
+            #[cfg(feature = "rapier")]
             EngineKind::Rapier => Engine::Rapier(Box::new(rapier::RapierBody::new(
                 skeleton,
                 dt,
@@ -229,6 +236,7 @@ impl Engine {
     pub fn state(&self, b: usize) -> LinkState {
         match self {
             Engine::Featherstone(f) => *f.articulation.state(f.link_of_body[b]),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.state(b),
         }
     }
@@ -240,6 +248,7 @@ impl Engine {
                 f.articulation
                     .set_external(f.link_of_body[b], force, torque)
             }
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.set_external(b, force, torque),
         }
     }
@@ -248,6 +257,7 @@ impl Engine {
     pub fn hinge_angle(&self, h: usize) -> f32 {
         match self {
             Engine::Featherstone(f) => f.articulation.angle(f.link_of_hinge[h]),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.hinge_angle(h),
         }
     }
@@ -257,6 +267,7 @@ impl Engine {
     pub fn set_spring(&mut self, h: usize, stiffness: f32, rest: f32) {
         match self {
             Engine::Featherstone(f) => f.set_spring(h, stiffness, rest),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.set_spring(h, stiffness, rest),
         }
     }
@@ -265,6 +276,7 @@ impl Engine {
     pub fn hinge_frame(&self, h: usize) -> (Vec3, Vec3) {
         match self {
             Engine::Featherstone(f) => f.articulation.hinge(f.link_of_hinge[h]),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.hinge_frame(h),
         }
     }
@@ -273,6 +285,7 @@ impl Engine {
     pub fn step(&mut self) -> bool {
         match self {
             Engine::Featherstone(f) => f.articulation.step(f.dt),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => {
                 r.step();
                 true
@@ -285,6 +298,7 @@ impl Engine {
     pub fn add_rigid_motion(&mut self, dx: Vec3, dv: Vec3, dw: Vec3, about: Vec3) {
         match self {
             Engine::Featherstone(f) => f.articulation.add_rigid_motion(dx, dv, dw, about),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.add_rigid_motion(dx, dv, dw, about),
         }
     }
@@ -294,6 +308,7 @@ impl Engine {
     pub fn set_rigid_velocity(&mut self, linvel: Vec3, angvel: Vec3) {
         match self {
             Engine::Featherstone(f) => f.articulation.set_rigid_velocity(linvel, angvel),
+            #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.set_rigid_velocity(linvel, angvel),
         }
     }
