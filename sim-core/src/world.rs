@@ -349,8 +349,8 @@ impl Swimmer {
     /// `M dv_com = F dt` and `dL = T dt` (L the angular momentum about the centre of
     /// mass, F and T the drag's total force and torque).
     ///
-    /// Rapier integrates the multibody in reduced coordinates with a semi-implicit
-    /// Coriolis term, which conserves neither momentum: measured in vacuum, a flapping
+    /// Both engines integrate the body in reduced coordinates, which keeps neither
+    /// momentum beyond first order in dt: measured with rapier in vacuum, a flapping
     /// 5-part chain drifted 10 m in 25 s and several random creatures spun up until
     /// they blew up, so a GA would evolve creatures that swim on numerical error.
     /// After each step the whole body gets the uniform velocity and displacement that
