@@ -71,34 +71,22 @@ impl Default for GenerationRanges {
 pub const BODY_PARTS_CAP: (usize, usize) = (1, ranges::MAX_PARTS);
 
 fn check_real(field: &str, (lo, hi): (f32, f32), cap: (f32, f32)) -> Result<(), InputError> {
-    let field = format!("ranges.{field}");
     for x in [lo, hi] {
         if !x.is_finite() {
             return Err(InputError::new(
-                field,
+                format!("ranges.{field}"),
                 format!("{x} is not a finite number"),
             ));
         }
     }
-    if lo > hi {
-        return Err(InputError::new(
-            field,
-            format!("min {lo} is above max {hi}"),
-        ));
-    }
-    if lo < cap.0 || hi > cap.1 {
-        return Err(InputError::new(
-            field,
-            format!("[{lo}, {hi}] is outside the allowed [{}, {}]", cap.0, cap.1),
-        ));
-    }
-    Ok(())
+    check_ordered(field, (lo, hi), cap)
 }
 
-fn check_whole(
+/// `min <= max`, and both within `cap`.
+fn check_ordered<T: PartialOrd + std::fmt::Display>(
     field: &str,
-    (lo, hi): (usize, usize),
-    cap: (usize, usize),
+    (lo, hi): (T, T),
+    cap: (T, T),
 ) -> Result<(), InputError> {
     let field = format!("ranges.{field}");
     if lo > hi {
@@ -121,7 +109,7 @@ impl GenerationRanges {
     /// is one line naming the field, e.g. `ranges.radius: [0.05, 0.2] is outside the
     /// allowed [0.1, 0.4]`.
     pub fn validate(&self) -> Result<(), InputError> {
-        check_whole("body_parts", self.body_parts, BODY_PARTS_CAP)?;
+        check_ordered("body_parts", self.body_parts, BODY_PARTS_CAP)?;
         check_real("length", self.length, ranges::LENGTH)?;
         check_real("radius", self.radius, ranges::RADIUS)?;
         check_real("theta", self.theta, ranges::ANGLE)?;
@@ -132,12 +120,12 @@ impl GenerationRanges {
             self.cycle_duration,
             ranges::CYCLE_DURATION,
         )?;
-        check_whole(
+        check_ordered(
             "control_points",
             self.control_points,
             ranges::CONTROL_POINTS,
         )?;
-        check_whole("dofs", self.dofs, ranges::DOFS)?;
+        check_ordered("dofs", self.dofs, ranges::DOFS)?;
         check_real("scale", self.scale, ranges::SCALE)?;
         Ok(())
     }
