@@ -110,12 +110,6 @@ struct Momentum {
     angular: Vec3,
 }
 
-pub(crate) struct Part {
-    drag: DragCoefficients,
-    mass: f32,
-    inertia: Vec3,
-}
-
 pub(crate) struct Motor {
     min: f32,
     max: f32,
@@ -131,7 +125,8 @@ pub struct Swimmer {
     settings: WorldSettings,
     phenotype: Phenotype,
     pub(crate) engine: Engine,
-    pub(crate) parts: Vec<Part>,
+    /// Equations 2 to 9's coefficients per body part.
+    drag: Vec<DragCoefficients>,
     /// Mass and principal inertia of every body: parts, then virtual links.
     masses: Vec<(f32, Vec3)>,
     /// Motor k drives hinge k of the skeleton (none when the motors are off).
@@ -176,14 +171,10 @@ impl Swimmer {
             settings.dt,
             settings.solver_iterations,
         );
-        let parts = phenotype
+        let drag = phenotype
             .parts
             .iter()
-            .map(|p| Part {
-                drag: DragCoefficients::new(p.radius, p.length, WATER_DENSITY, settings.drag_form),
-                mass: p.mass,
-                inertia: p.inertia,
-            })
+            .map(|p| DragCoefficients::new(p.radius, p.length, WATER_DENSITY, settings.drag_form))
             .collect();
         let masses: Vec<_> = skeleton
             .bodies
@@ -224,7 +215,7 @@ impl Swimmer {
             settings: settings.clone(),
             phenotype,
             engine,
-            parts,
+            drag,
             masses,
             motors,
             targets,
@@ -304,15 +295,16 @@ impl Swimmer {
         let com = self.com;
         let mut total = Vec3::ZERO;
         let mut moment = Vec3::ZERO;
-        let parts = self.parts.len();
-        for (b, p) in self.parts.iter().enumerate() {
+        let parts = self.drag.len();
+        for (b, coef) in self.drag.iter().enumerate() {
             let (f, t) = if self.settings.water {
                 let st = self.engine.state(b);
                 let q = st.rotation;
                 let inv = q.inverse();
                 let v = inv * st.linvel;
                 let w = inv * st.angvel;
-                let (f, t) = limited_drag(&p.drag, v, w, p.mass, p.inertia, dt, parts);
+                let (mass, inertia) = self.masses[b];
+                let (f, t) = limited_drag(coef, v, w, mass, inertia, dt, parts);
                 let f = q * f;
                 let t = q * t;
                 total += f;
@@ -515,7 +507,7 @@ impl Swimmer {
     }
 
     pub fn body_parts(&self) -> usize {
-        self.parts.len()
+        self.drag.len()
     }
 
     pub fn central_body(&self) -> usize {
@@ -533,14 +525,14 @@ impl Swimmer {
 
     /// 7 floats per body part: centre, then rotation quaternion x, y, z, w.
     pub fn poses(&self) -> Vec<f32> {
-        let mut out = Vec::with_capacity(self.parts.len() * 7);
+        let mut out = Vec::with_capacity(self.drag.len() * 7);
         self.write_poses(&mut out);
         out
     }
 
     /// Appends the poses to `out` (no allocation when it has the capacity).
     pub fn write_poses(&self, out: &mut Vec<f32>) {
-        for i in 0..self.parts.len() {
+        for i in 0..self.drag.len() {
             let st = self.engine.state(i);
             let (x, q) = (st.position, st.rotation);
             out.extend_from_slice(&[x.x, x.y, x.z, q.x, q.y, q.z, q.w]);

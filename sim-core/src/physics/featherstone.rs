@@ -46,6 +46,8 @@ pub struct LinkSpec {
     pub inertia: Vec3,
     /// `[min, max]` of the hinge angle, if limited.
     pub limits: Option<(f32, f32)>,
+    /// The hinge's damper `c` (its motor's; fixed for the run).
+    pub damping: f32,
 }
 
 /// The state of one link in world axes.
@@ -59,12 +61,11 @@ pub struct LinkState {
     pub angvel: Vec3,
 }
 
-/// A hinge's spring and damper for the next step: `k (rest - q) - c q'`.
+/// A hinge's spring for the next step: `k (rest - q)` (its damper is the link's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Spring {
-    pub stiffness: f32,
-    pub rest: f32,
-    pub damping: f32,
+struct Spring {
+    stiffness: f32,
+    rest: f32,
 }
 
 /// Per-link work space of one step (kept to avoid allocation in the step loop).
@@ -72,8 +73,6 @@ pub struct Spring {
 struct Scratch {
     /// Motion subspace of the hinge about O.
     s: Spatial,
-    /// Spatial velocity about O.
-    v: Spatial,
     /// Velocity-product acceleration `v x s q'`.
     c: Spatial,
     /// The link's own spatial inertia and bias force (pass 1).
@@ -130,7 +129,6 @@ impl Articulation {
         };
         let blank = Scratch {
             s: Spatial::ZERO,
-            v: Spatial::ZERO,
             c: Spatial::ZERO,
             rigid: Inertia::rigid(0.0, Vec3::ZERO, Mat3::ZERO),
             bias: Spatial::ZERO,
@@ -185,17 +183,15 @@ impl Articulation {
         (self.hinge_point[i], self.hinge_axis[i])
     }
 
-    pub fn set_spring(&mut self, i: usize, spring: Spring) {
-        self.springs[i] = spring;
+    /// Hinge `i`'s spring for the next step: `stiffness (rest - q)`, with the
+    /// link's damper.
+    pub fn set_spring(&mut self, i: usize, stiffness: f32, rest: f32) {
+        self.springs[i] = Spring { stiffness, rest };
     }
 
     /// Force and torque (world, at the centre) on link `i` during the next step.
     pub fn set_external(&mut self, i: usize, force: Vec3, torque: Vec3) {
         self.external[i] = (force, torque);
-    }
-
-    pub fn external(&self, i: usize) -> (Vec3, Vec3) {
-        self.external[i]
     }
 
     /// Moves the whole body rigidly: by `dx`, then adds the velocity field
@@ -286,7 +282,6 @@ impl Articulation {
             };
             let sc = &mut self.scratch[i];
             sc.s = s;
-            sc.v = v;
             sc.c = c;
             sc.rigid = inertia;
             sc.bias = pa;
@@ -348,12 +343,13 @@ impl Articulation {
         for i in (1..n).rev() {
             let parent = self.links[i].parent.unwrap_or(0);
             let spring = self.springs[i];
+            let damping = self.links[i].damping;
             let sc = self.scratch[i];
             let u_vec = sc.ia.apply(sc.s);
             let d0 = sc.s.dot(u_vec);
             let (q, qd) = (self.q[i], self.qd[i]);
-            let mut implicit = spring.damping * dt + spring.stiffness * dt * dt;
-            let mut tau = spring.stiffness * (spring.rest - q - qd * dt) - spring.damping * qd;
+            let mut implicit = damping * dt + spring.stiffness * dt * dt;
+            let mut tau = spring.stiffness * (spring.rest - q - qd * dt) - damping * qd;
             if let Some(stop) = sc.stop {
                 // A stiff implicit spring to the limit, LIMIT_STIFFNESS times the joint's
                 // articulated inertia: the hinge ends the step (nearly) on the limit,
@@ -406,6 +402,7 @@ mod tests {
                 mass: 1.0 + i as f32 * 0.3,
                 inertia: Vec3::new(0.09, 0.09, 0.01),
                 limits: None,
+                damping: 0.0,
             })
             .collect()
     }
@@ -491,15 +488,19 @@ mod tests {
         assert!((e1 - e0).abs() < 0.02 * e0, "energy {e0} -> {e1}");
     }
 
+    /// A chain of `n` whose hinges have the damper `damping`.
+    fn damped(n: usize, damping: f32) -> Vec<LinkSpec> {
+        let mut specs = chain(n);
+        for l in &mut specs[1..] {
+            l.damping = damping;
+        }
+        specs
+    }
+
     fn hold(dt: f32, steps: usize) -> Articulation {
-        let mut a = Articulation::new(chain(3), Vec3::ZERO, Quat::IDENTITY);
+        let mut a = Articulation::new(damped(3, 1e3), Vec3::ZERO, Quat::IDENTITY);
         for i in 1..3 {
-            let spring = Spring {
-                stiffness: 1e6,
-                rest: 0.5,
-                damping: 1e3,
-            };
-            a.set_spring(i, spring);
+            a.set_spring(i, 1e6, 0.5);
         }
         for _ in 0..steps {
             assert!(a.step(dt));
@@ -522,14 +523,9 @@ mod tests {
         // keeps momentum only to first order in dt (the world restores it after each
         // step, see `crate::world`), so the error shrinks with the step.
         let drift = |dt: f32| {
-            let mut a = Articulation::new(chain(3), Vec3::ZERO, Quat::IDENTITY);
+            let mut a = Articulation::new(damped(3, 1.0), Vec3::ZERO, Quat::IDENTITY);
             for i in 1..3 {
-                let spring = Spring {
-                    stiffness: 100.0,
-                    rest: 0.5,
-                    damping: 1.0,
-                };
-                a.set_spring(i, spring);
+                a.set_spring(i, 100.0, 0.5);
             }
             let (mut worst, mut scale) = (0.0f32, 0.0f32);
             for _ in 0..(0.5 / dt) as usize {
@@ -550,17 +546,10 @@ mod tests {
 
     #[test]
     fn a_limit_stops_the_hinge() {
-        let mut specs = chain(2);
+        let mut specs = damped(2, 1.0);
         specs[1].limits = Some((-0.3, 0.3));
         let mut a = Articulation::new(specs, Vec3::ZERO, Quat::IDENTITY);
-        a.set_spring(
-            1,
-            Spring {
-                stiffness: 100.0,
-                rest: 2.0,
-                damping: 1.0,
-            },
-        );
+        a.set_spring(1, 100.0, 2.0);
         // The spring pulls far past the limit; the stop holds it there, passing it
         // at most by the one step it takes to see it coming.
         let mut worst = 0.0f32;

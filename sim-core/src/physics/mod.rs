@@ -17,7 +17,7 @@ pub mod rapier;
 pub mod spatial;
 
 use crate::development::Phenotype;
-use featherstone::{Articulation, LinkSpec, LinkState, Spring};
+use featherstone::{Articulation, LinkSpec, LinkState};
 use glam::{Quat, Vec3};
 
 /// Which engine steps the body.
@@ -149,7 +149,6 @@ pub struct FeatherstoneBody {
     /// Link of each skeleton body, and link of each hinge's child.
     link_of_body: Vec<usize>,
     link_of_hinge: Vec<usize>,
-    damping: Vec<f32>,
     dt: f32,
 }
 
@@ -165,6 +164,7 @@ impl FeatherstoneBody {
             mass: root.mass,
             inertia: root.inertia,
             limits: None,
+            damping: 0.0,
         }];
         let mut link_of_body = vec![usize::MAX; skeleton.bodies.len()];
         link_of_body[0] = 0;
@@ -182,33 +182,17 @@ impl FeatherstoneBody {
                 mass: b.mass,
                 inertia: b.inertia,
                 limits: h.limits,
+                damping: h.damping,
             });
             link_of_body[h.child] = links.len() - 1;
             link_of_hinge.push(links.len() - 1);
         }
-        let articulation = Articulation::new(links, root.position, root.rotation);
-        let damping = skeleton.hinges.iter().map(|h| h.damping).collect();
-        let mut body = FeatherstoneBody {
-            articulation,
+        FeatherstoneBody {
+            articulation: Articulation::new(links, root.position, root.rotation),
             link_of_body,
             link_of_hinge,
-            damping,
             dt,
-        };
-        for h in 0..skeleton.hinges.len() {
-            body.set_spring(h, 0.0, 0.0);
         }
-        body
-    }
-
-    fn set_spring(&mut self, hinge: usize, stiffness: f32, rest: f32) {
-        let spring = Spring {
-            stiffness,
-            rest,
-            damping: self.damping[hinge],
-        };
-        self.articulation
-            .set_spring(self.link_of_hinge[hinge], spring);
     }
 }
 
@@ -266,7 +250,10 @@ impl Engine {
     /// `rest`, with the hinge's damping.
     pub fn set_spring(&mut self, h: usize, stiffness: f32, rest: f32) {
         match self {
-            Engine::Featherstone(f) => f.set_spring(h, stiffness, rest),
+            Engine::Featherstone(f) => {
+                f.articulation
+                    .set_spring(f.link_of_hinge[h], stiffness, rest)
+            }
             #[cfg(feature = "rapier")]
             Engine::Rapier(r) => r.set_spring(h, stiffness, rest),
         }
