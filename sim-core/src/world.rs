@@ -207,8 +207,8 @@ impl Swimmer {
             }
         }
         let n = phenotype.parts.len();
-        // Parts, then virtual links, summed apart (as before the engines were split,
-        // so the rapier engine's runs are bit-identical to the earlier ones).
+        // Parts, then virtual links, summed apart, as the code that made the shipped
+        // creatures did (one sum would round differently and move their figures).
         let total_mass = masses[..n].iter().map(|m| m.0).sum::<f32>()
             + masses[n..].iter().map(|m| m.0).sum::<f32>();
         let mut s = Swimmer {
