@@ -167,26 +167,18 @@ export class Coordinator {
    * waits again, and a new worker takes its place if it had been working.
    */
   workerFailed(worker: number, message: string): void {
-    if (!this.#pool.alive(worker)) return;
-    const { held, replaced } = this.#pool.lose(worker);
-    for (const batch of held) this.#giveBack(batch);
-    if (replaced) {
-      this.#deps.respawn(worker);
-      this.#error('worker', `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; a new one took its place and its work is redone`);
-      this.#pump();
-      return;
-    }
-    const left = this.workers;
+    const lost = this.#pool.lose(worker, message);
+    if (!lost) return;
+    for (const batch of lost.held) this.#giveBack(batch);
+    if (lost.replaced) this.#deps.respawn(worker);
     const run = this.#run;
-    let text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
-    if (left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
+    if (lost.left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
       run.phase = 'paused';
-      text += '; the run is paused (continue it to try new workers)';
-      this.#error('worker', text);
+      this.#error('worker', `${lost.report}; the run is paused (continue it to try new workers)`);
       this.#snapshot();
       return;
     }
-    this.#error('worker', text);
+    this.#error('worker', lost.report);
     this.#pump();
   }
 

@@ -54,6 +54,10 @@ export interface Lost {
   held: Batch[];
   /** A new worker takes its place (spawn one in slot `worker`); else it is dead. */
   replaced: boolean;
+  /** Workers not dead after the loss. */
+  left: number;
+  /** The one-line report for the page, naming the worker and `message`. */
+  report: string;
 }
 
 export class EvalPool {
@@ -113,13 +117,14 @@ export class EvalPool {
   }
 
   /**
-   * Worker `worker` failed (it crashed, hung or could not load). Its batches
-   * are no longer out. It is replaced when it had been working and has not
-   * been replaced `MAX_REPLACEMENTS` times; otherwise it is dead.
+   * Worker `worker` failed (it crashed, hung or could not load; `message` says
+   * how). Its batches are no longer out. It is replaced when it had been
+   * working and has not been replaced `MAX_REPLACEMENTS` times; otherwise it
+   * is dead. `null` when it was dead already.
    */
-  lose(worker: number): Lost {
+  lose(worker: number, message: string): Lost | null {
     const w = this.#pool[worker];
-    if (!w || w.dead) return { held: [], replaced: false };
+    if (!w || w.dead) return null;
     const held: Batch[] = [];
     for (const id of w.batches) {
       const batch = this.#batches.get(id);
@@ -132,7 +137,10 @@ export class EvalPool {
     const replaced = w.worked && w.replacements < MAX_REPLACEMENTS;
     if (replaced) w.replacements++;
     else w.dead = true;
-    return { held, replaced };
+    const left = this.workers;
+    const failed = `Evaluation worker ${worker + 1} of ${this.size} failed: ${message}`;
+    const report = replaced ? `${failed}; a new one took its place and its work is redone` : `${failed}; ${left} left`;
+    return { held, replaced, left, report };
   }
 
   /** Worker `worker` reports `bytes` of wasm memory. */

@@ -134,22 +134,15 @@ export class Trainer {
 
   /** Pool worker `worker` is gone: its work waits again, and a new worker takes its place if it had been working. */
   workerFailed(worker: number, message: string): void {
-    if (!this.#pool.alive(worker)) return;
-    const { held, replaced } = this.#pool.lose(worker);
-    for (const batch of held) this.#giveBack(batch);
-    if (replaced) {
-      this.#deps.respawn(worker);
-      this.#error(`Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; a new one took its place and its work is redone`);
-      this.#pump();
+    const lost = this.#pool.lose(worker, message);
+    if (!lost) return;
+    for (const batch of lost.held) this.#giveBack(batch);
+    if (lost.replaced) this.#deps.respawn(worker);
+    if (lost.left === 0) {
+      this.#stop(lost.report);
       return;
     }
-    const left = this.workers;
-    const text = `Evaluation worker ${worker + 1} of ${this.#pool.size} failed: ${message}; ${left} left`;
-    if (left === 0) {
-      this.#stop(text);
-      return;
-    }
-    this.#error(text);
+    this.#error(lost.report);
     this.#pump();
   }
 
