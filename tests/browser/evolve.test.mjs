@@ -14,8 +14,11 @@ import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-// Long enough (several seconds in the page) that the test can pause it mid-run.
-const SETTINGS = { seed: 1, population: 10, generations: 100, steps: 2000 };
+// So many generations (the form's maximum) that no machine finishes them while
+// the test pauses, reloads and resumes: a run of 100 took 3 s on a fast CI
+// machine and ended before the second pause. The native check below runs only
+// as many generations as the page did.
+const SETTINGS = { seed: 1, population: 10, generations: 100_000, steps: 2000 };
 
 describe('stage 1 evolution in Chromium', () => {
   let server;
