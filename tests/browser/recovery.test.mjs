@@ -14,8 +14,10 @@ import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-// Both long enough (seconds in the page) that faults and reloads land mid-run.
-const EVOLVE = { seed: 4, population: 12, generations: 30, steps: 1000 };
+// Both long enough that faults and reloads land mid-run, on a fast machine too:
+// the faults are injected at generation 1 or later, and a run of 30 generations
+// here takes under a second in the page.
+const EVOLVE = { seed: 4, population: 12, generations: 80, steps: 1000 };
 const TRAIN = { seed: 3, population: 8, generations: 80, steps: 1000 };
 
 function native(args) {
