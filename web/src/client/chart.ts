@@ -3,6 +3,7 @@ import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { addCsvExport } from './export';
 import type { HistoryPoint } from './store';
+import { fmt } from './dom';
 
 const BEST = '#ffd34d';
 const MEAN = '#7cc8e4';
@@ -75,6 +76,3 @@ export class FitnessChart {
   }
 }
 
-function fmt(v: number | null): string {
-  return v === null || !Number.isFinite(v) ? '–' : v.toFixed(3);
-}

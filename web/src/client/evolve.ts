@@ -8,6 +8,7 @@ import { FitnessChart } from './chart';
 import { startPageWorker } from './page-worker';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
 import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type RunStore, type SavedRun } from './store';
+import { element, fmt } from './dom';
 
 export interface PanelHost {
   /** One line in the page's error element ('' hides it). */
@@ -47,16 +48,6 @@ export interface EvolutionView {
 
 /** A new best creature replaces the one swimming at most this often while a run goes on. */
 const CHAMPION_EVERY_MS = 4000;
-
-function element<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id}`);
-  return el as T;
-}
-
-function fmt(x: number | null, digits: number): string {
-  return x !== null && Number.isFinite(x) ? x.toFixed(digits) : '–';
-}
 
 /** The page's settings from the settings JSON of a run (the core's, with every field). */
 function pageSettings(settingsJson: string): EvolveSettings {

@@ -12,6 +12,7 @@ import { checkFileSize, checkGenomeText, checkPathText, exportGenome, fileSlug, 
 import type { PathEditor } from './path-editor';
 import type { SwimScene } from './scene';
 import { MAX_HASH_CHARS, decodeShare, encodeShare, isShareHash } from './share';
+import { element } from './dom';
 
 export interface PanelHost extends ShowHost {
   /** 'follow' while a creature swims a path. */
@@ -28,12 +29,6 @@ export interface PanelHost extends ShowHost {
 export interface Shown extends Measured {
   genome: string | null;
   time: number;
-}
-
-function element<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id}`);
-  return el as T;
 }
 
 /** A short description of where a genome came from, for notes. */

@@ -14,6 +14,7 @@ import { bindPlaybackControls, drive, Playback } from './playback';
 import { SwimScene } from './scene';
 import { settingsFromQuery, workerCount } from './settings';
 import { TrainPanel, type TrainingView } from './train';
+import { element, fmt } from './dom';
 
 /** Simulated seconds per step, as in the paper and the CLI's default. */
 const DT = 0.05;
@@ -67,12 +68,6 @@ declare global {
   }
 }
 
-function element<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id}`);
-  return el as T;
-}
-
 const ui = {
   canvas: element<HTMLCanvasElement>('scene'),
   error: element<HTMLParagraphElement>('error'),
@@ -89,11 +84,6 @@ const ui = {
   followCreature: element<HTMLSelectElement>('follow-creature'),
   followStart: element<HTMLButtonElement>('follow-start'),
 };
-
-/** A number for the HUD: never NaN or Infinity on screen. */
-function fmt(x: number, digits: number): string {
-  return Number.isFinite(x) ? x.toFixed(digits) : '–';
-}
 
 function showError(message: string): void {
   ui.error.textContent = message;

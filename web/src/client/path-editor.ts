@@ -5,17 +5,12 @@
 import { errorText, type Vec3 } from '../shared/protocol';
 import { PRESETS, PathModel, type Preset } from './path-model';
 import type { SwimScene } from './scene';
+import { element } from './dom';
 
 export interface EditorHost {
   showError(message: string): void;
   /** The path changed (`final`: not in the middle of a drag). */
   changed(final: boolean): void;
-}
-
-function element<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id}`);
-  return el as T;
 }
 
 const AXES = ['x', 'y', 'z'] as const;

@@ -10,6 +10,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { dofLabel, type OverlayView } from '../shared/overlay';
+import { fmt } from './dom';
 
 const TARGET = '#ffd34d';
 const ANGLE = '#7cc8e4';
@@ -48,10 +49,6 @@ export interface SignalView {
 
 function axis(label: string, scale: string): uPlot.Axis {
   return { label, scale, stroke: AXIS, grid: { stroke: GRID, width: 1 }, ticks: { stroke: GRID, width: 1 }, labelSize: 16, size: 42 };
-}
-
-function fmt(v: number | null): string {
-  return v === null || !Number.isFinite(v) ? '–' : v.toFixed(3);
 }
 
 export class SignalPlot {

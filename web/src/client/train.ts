@@ -6,6 +6,7 @@ import { parseWhole, RANGES } from './settings';
 import { startPageWorker } from './page-worker';
 import { LatestWriter, TRAINING_FORMAT, TRAINING_VERSION, openRunStore, parseSavedTraining, type RunStore, type SavedTraining } from './store';
 import { TrainChart, type TrainPoint } from './train-chart';
+import { element, fmt } from './dom';
 
 export interface TrainHost {
   showError(message: string): void;
@@ -48,16 +49,6 @@ export interface TrainingView {
 /** The page's small defaults; the paper's are population 200, 100 generations, 1000 steps. */
 export const TRAIN_DEFAULTS: TrainSettings = { seed: 1, population: 60, generations: 30, steps: 800 };
 const CHAMPION_EVERY_MS = 3000;
-
-function element<T extends HTMLElement>(id: string): T {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`the page has no #${id}`);
-  return el as T;
-}
-
-function fmt(x: number | null, digits: number): string {
-  return x !== null && Number.isFinite(x) ? x.toFixed(digits) : '–';
-}
 
 export class TrainPanel {
   readonly #host: TrainHost;
