@@ -4,19 +4,23 @@
 // Export at a known step gives a file that the native `evoswim swim` swims to
 // the same distance and fitness, bit for bit; Import of that file gives the same
 // creature and swim; broken files are explained in one line while the creature
-// shown goes on and evolution still starts. Saves docs/screenshot.png.
+// shown goes on and evolution still starts. Saves a screenshot of the page in
+// test-results/, or where EVOSWIM_SCREENSHOT says (`npm run screenshot` renews
+// the README's docs/screenshot.png that way), so a test run leaves the clone as
+// it was.
 // Run after `vite build` and `cargo build --release`: node --test tests/browser/
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { after, before, describe, it } from 'node:test';
+import { PNG } from 'pngjs';
 import { launch } from './chromium.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
-const SCREENSHOT = join(ROOT, 'docs', 'screenshot.png');
+const SCREENSHOT = process.env.EVOSWIM_SCREENSHOT ? resolve(ROOT, process.env.EVOSWIM_SCREENSHOT) : join(ROOT, 'test-results', 'screenshot.png');
 const read = (p) => readFileSync(join(ROOT, 'public', p), 'utf8');
 const MANIFEST = JSON.parse(read('gallery.json'));
 const canonical = (text) => JSON.stringify(JSON.parse(text));
@@ -151,11 +155,23 @@ describe('the gallery, export and import in Chromium', () => {
     assert.deepEqual(problems, []);
   });
 
-  it('saves a screenshot of the page for the README', async () => {
+  it('saves a screenshot of the page, the scene drawn in it', async () => {
     await page.waitForTimeout(1500); // a second or two more of swimming
-    mkdirSync(join(ROOT, 'docs'), { recursive: true });
+    mkdirSync(dirname(SCREENSHOT), { recursive: true });
     writeFileSync(SCREENSHOT, await page.screenshot());
-    assert.ok(readFileSync(SCREENSHOT).length > 20_000);
+    const png = PNG.sync.read(readFileSync(SCREENSHOT));
+    const viewport = page.viewportSize();
+    assert.deepEqual([png.width, png.height], [viewport.width, viewport.height]);
+    // The scene's canvas, as saved: shaded water and a lit creature, not one flat colour.
+    const box = await page.locator('#scene').boundingBox();
+    const colours = new Set();
+    for (let y = Math.ceil(box.y); y < Math.min(png.height, box.y + box.height); y += 4) {
+      for (let x = Math.ceil(box.x); x < Math.min(png.width, box.x + box.width); x += 4) {
+        const i = 4 * (y * png.width + x);
+        colours.add((png.data[i] << 16) | (png.data[i + 1] << 8) | png.data[i + 2]);
+      }
+    }
+    assert.ok(colours.size > 200, `the scene in the screenshot has only ${colours.size} colours`);
   });
 
   it('reaches every new control by Tab, each with a name', async () => {
