@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { ADD_STEP, PRESETS, PathModel, parsePath } from '../../web/src/client/path-model';
+import { ADD_STEP, MAX_COORD, MAX_POINTS, PRESETS, PathModel, parsePath } from '../../web/src/client/path-model';
 
 const root = new URL('../../', import.meta.url);
 
@@ -49,7 +49,7 @@ describe('the path editor model', () => {
     expect(m.points[1]).toEqual([2, 0, 3]);
     expect(m.move(5, [1, 1, 1])).toBe(false);
     m.move(0, [1e9, -1e9, 0]);
-    expect(m.points[0]).toEqual([1000, -1000, 0]);
+    expect(m.points[0]).toEqual([MAX_COORD, -MAX_COORD, 0]);
     expect(() => parsePath(m.toJson())).not.toThrow();
   });
 
@@ -98,6 +98,22 @@ describe('the path editor model', () => {
     expect(() => m.load('{"format":"evoswim-path","version":1,"points":[[0,0,0]]}')).toThrow(/needs at least 2/);
     expect(() => m.load('{"format":"evoswim-path","version":1,"points":[[0,0,0],[1,"a",0]]}')).toThrow(/points\[1\]/);
     expect(() => m.load('{"format":"x","version":1,"points":[]}')).toThrow(/format/);
+    expect(() => m.load('{"format":"evoswim-path","version":1,"points":[[0,0,0],[0,20000,0]]}')).toThrow(/^path: points\[1\] has a coordinate beyond ±10000 m$/);
     expect(m.length).toBe(2);
+  });
+
+  it('takes every coordinate the path schema allows, and no more, as the core does', () => {
+    const schema = JSON.parse(readFileSync(new URL('public/schema/path.schema.json', root), 'utf8'));
+    const item = schema.properties.points.items.items;
+    expect([item.minimum, item.maximum]).toEqual([-MAX_COORD, MAX_COORD]);
+    const core = readFileSync(new URL('sim-core/src/path.rs', root), 'utf8');
+    expect(schema.properties.points.maxItems).toBe(MAX_POINTS);
+    expect(() => parsePath(JSON.stringify({ format: 'evoswim-path', version: 1, points: Array(MAX_POINTS + 1).fill([0, 0, 0]) }))).toThrow(/^path: 10001 points; at most 10000$/);
+    expect(MAX_COORD).toBe(10_000);
+    expect(MAX_POINTS).toBe(10_000);
+    expect(core).toContain('pub const MAX_POINTS: usize = 10_000;');
+    expect(core).toContain('pub const MAX_COORDINATE: f32 = 10_000.0;');
+    const far = parsePath(`{"format":"evoswim-path","version":1,"points":[[0,0,0],[${MAX_COORD},${-MAX_COORD},1]]}`);
+    expect(new PathModel(far.points).points[1]).toEqual([MAX_COORD, -MAX_COORD, 1]);
   });
 });

@@ -7,8 +7,10 @@ export const PATH_FORMAT = 'evoswim-path';
 export const PATH_VERSION = 1;
 /** A path needs at least this many points to be swum or trained on. */
 export const MIN_POINTS = 2;
-/** Coordinates are kept within ±this many metres. */
-export const MAX_COORD = 1000;
+/** A path has at most this many points: the path schema's bound and the core's (`path::MAX_POINTS`). */
+export const MAX_POINTS = 10_000;
+/** Coordinates lie within ±this many metres: the path schema's bound and the core's (`path::MAX_COORDINATE`). */
+export const MAX_COORD = 10_000;
 /** A new point goes this far beyond the last, along the last segment. */
 export const ADD_STEP = 2;
 
@@ -37,9 +39,11 @@ export function parsePath(text: string): { name: string | null; points: Vec3[] }
   if (o.format !== PATH_FORMAT) throw new Error(`path: format is ${JSON.stringify(o.format)}, not "${PATH_FORMAT}"`);
   if (o.version !== PATH_VERSION) throw new Error(`path: version is ${JSON.stringify(o.version)}, not ${PATH_VERSION}`);
   if (!Array.isArray(o.points)) throw new Error('path: points is not an array');
+  if (o.points.length > MAX_POINTS) throw new Error(`path: ${o.points.length} points; at most ${MAX_POINTS}`);
   const points: Vec3[] = [];
   o.points.forEach((p, i) => {
     if (!finitePoint(p)) throw new Error(`path: points[${i}] is not [x, y, z] of finite numbers`);
+    if (p.some((x) => Math.abs(x) > MAX_COORD)) throw new Error(`path: points[${i}] has a coordinate beyond ±${MAX_COORD} m`);
     points.push([p[0], p[1], p[2]]);
   });
   if (points.length < MIN_POINTS) throw new Error(`path: ${points.length} point${points.length === 1 ? '' : 's'}; a path needs at least ${MIN_POINTS}`);
