@@ -1,9 +1,12 @@
+import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
+import { schemaValidators } from './web/build/schema-validators';
 
 // The page lives in web/; public/ (creatures, paths, schemas) is copied as is.
 // base './' makes every URL relative, so dist/ works under any sub-path.
 export default defineConfig({
   root: 'web',
+  plugins: [schemaValidators(fileURLToPath(new URL('./public/schema/', import.meta.url)))],
   publicDir: '../public',
   base: './',
   build: {

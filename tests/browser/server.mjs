@@ -22,9 +22,10 @@ const TYPES = {
  * `{ url, close(), requests, block(regexp | null) }` where `requests` lists
  * `[status, path]` and `block` makes paths that match answer 404 (to test a
  * file that fails to load where the browser's routing does not reach, such as
- * a worker started by a worker).
+ * a worker started by a worker). `headers` go with every file served (e.g. a
+ * Content-Security-Policy).
  */
-export function serve(root, mount = '/evoswim/') {
+export function serve(root, mount = '/evoswim/', { headers = {} } = {}) {
   const requests = [];
   let blocked = null;
   const server = createServer((req, res) => {
@@ -58,6 +59,7 @@ export function serve(root, mount = '/evoswim/') {
       'content-type': TYPES[extname(file)] ?? 'application/octet-stream',
       'content-length': st.size,
       'cache-control': 'no-store',
+      ...headers,
     });
     createReadStream(file).pipe(res);
   });

@@ -1,33 +1,17 @@
 // Genome files in and out of the page, apart from the DOM: the JSON Schema check
-// (Ajv over public/schema/genome.schema.json, bundled into the page so it works
-// offline), the version check, and the genome written on export with the page's
+// (public/schema/genome.schema.json, compiled by Ajv when the page is built, by
+// web/build/schema-validators.ts, so the page needs no eval), the version check, and the genome written on export with the page's
 // provenance. The wasm validator (the simulation worker's load) checks the rest,
 // e.g. that every edge names an existing node. Pure, tested in
 // tests/web/genome-file.test.ts.
-import Ajv2020, { type ErrorObject, type ValidateFunction } from 'ajv/dist/2020.js';
-import genomeSchemaText from '../../../public/schema/genome.schema.json?raw';
-import pathSchemaText from '../../../public/schema/path.schema.json?raw';
+import type { ErrorObject } from 'ajv';
+import * as validators from 'virtual:schema-validators';
 
 /** A genome file is refused beyond this size, before it is read. */
 export const MAX_GENOME_BYTES = 1024 * 1024;
 export const GENOME_FORMAT = 'evoswim-genome';
 /** The genome versions this page reads. */
 export const SUPPORTED_VERSIONS: readonly number[] = [1];
-
-let validators: { genome: ValidateFunction; path: ValidateFunction } | null = null;
-
-/** Both schemas compiled once, on first use. */
-function compiled(): { genome: ValidateFunction; path: ValidateFunction } {
-  if (!validators) {
-    // allErrors off: the first error is the one we show, and the check stops there.
-    const ajv = new Ajv2020({ allErrors: false, strict: true, verbose: true });
-    validators = {
-      genome: ajv.compile(JSON.parse(genomeSchemaText) as object),
-      path: ajv.compile(JSON.parse(pathSchemaText) as object),
-    };
-  }
-  return validators;
-}
 
 /** An Ajv error in one line: the JSON pointer of the value, then what is wrong with it. */
 export function describeAjvError(e: ErrorObject): string {
@@ -72,7 +56,7 @@ export function checkGenomeText(text: string, name: string): Record<string, unkn
     const which = SUPPORTED_VERSIONS.length === 1 ? `version ${SUPPORTED_VERSIONS[0]}` : `versions ${SUPPORTED_VERSIONS.join(', ')}`;
     throw new Error(`${name}: version ${JSON.stringify(v) ?? 'missing'} is not supported; this page reads genome ${which}`);
   }
-  const validate = compiled().genome;
+  const validate = validators.genome;
   if (!validate(value)) {
     const first = validate.errors?.[0];
     throw new Error(`${name}: ${first ? describeAjvError(first) : 'does not match the genome schema'}`);
@@ -88,7 +72,7 @@ export function checkPathText(text: string, name: string): void {
   } catch (e) {
     throw new Error(`${name}: not valid JSON (${e instanceof Error ? e.message : String(e)})`);
   }
-  const validate = compiled().path;
+  const validate = validators.path;
   if (!validate(value)) {
     const first = validate.errors?.[0];
     throw new Error(`${name}: ${first ? describeAjvError(first) : 'does not match the path schema'}`);
