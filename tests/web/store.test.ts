@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { parseHistory, parseSavedRun, type SavedRun } from '../../web/src/client/store';
+import { LatestWriter, parseHistory, parseSavedRun, type RunStore, type SavedRun } from '../../web/src/client/store';
 
 const HISTORY = '[{"generation":0,"best":0.5,"mean":0.25,"complete":10,"culled":0,"blew_up":0,"evaluated":10},{"generation":1,"best":0.6,"mean":0.3,"complete":10,"culled":0,"blew_up":0,"evaluated":8}]';
 
@@ -56,5 +56,85 @@ describe('a saved run', () => {
       { generation: 0, best: 0.5, mean: 0.25, evaluated: 10 },
       { generation: 1, best: 0.6, mean: 0.3, evaluated: 8 },
     ]);
+  });
+});
+
+/** A store whose writes finish when the test says, recording what was saved. */
+function slowStore() {
+  const saved: number[] = [];
+  const pending: { n: number; finish: (ok: boolean) => void }[] = [];
+  const store: RunStore<number> = {
+    load: async () => undefined,
+    clear: async () => {},
+    save: (n) =>
+      new Promise<void>((resolve, reject) => {
+        pending.push({
+          n,
+          finish: (ok) => {
+            if (!ok) return reject(new Error(`disk full at ${n}`));
+            saved.push(n);
+            resolve();
+          },
+        });
+      }),
+  };
+  /** Ends the write under way. */
+  const finish = async (ok = true) => {
+    pending.shift()?.finish(ok);
+    await new Promise((r) => setTimeout(r, 0));
+  };
+  return { store, saved, pending, finish };
+}
+
+describe('the latest-record writer', () => {
+  it('writes one record at a time, and of those that came meanwhile only the newest', async () => {
+    const { store, saved, pending, finish } = slowStore();
+    const written: number[] = [];
+    const thens: number[] = [];
+    const w = new LatestWriter(store, (e) => expect.unreachable(String(e)), (n) => written.push(n));
+    for (const n of [1, 2, 3, 4]) w.write(n, () => thens.push(n));
+    expect(pending.map((p) => p.n)).toEqual([1]);
+    await finish();
+    expect(pending.map((p) => p.n)).toEqual([4]);
+    await finish();
+    await w.settled();
+    expect(saved).toEqual([1, 4]);
+    expect(written).toEqual([1, 4]);
+    expect(thens).toEqual([1, 4]);
+    // Idle again: the next record is written at once.
+    w.write(5);
+    expect(pending.map((p) => p.n)).toEqual([5]);
+    await finish();
+    expect(saved).toEqual([1, 4, 5]);
+  });
+
+  it('forgets the waiting record on drop, and settles after the write under way', async () => {
+    const { store, saved, finish } = slowStore();
+    const w = new LatestWriter(store, (e) => expect.unreachable(String(e)));
+    w.write(1);
+    w.write(2);
+    w.drop();
+    let settled = false;
+    void w.settled().then(() => (settled = true));
+    await new Promise((r) => setTimeout(r, 0));
+    expect(settled).toBe(false);
+    await finish();
+    expect(settled).toBe(true);
+    expect(saved).toEqual([1]);
+  });
+
+  it('reports a failed write and goes on with the next record', async () => {
+    const { store, saved, finish } = slowStore();
+    const failures: string[] = [];
+    const thens: number[] = [];
+    const w = new LatestWriter(store, (e) => failures.push((e as Error).message));
+    w.write(1, () => thens.push(1));
+    w.write(2, () => thens.push(2));
+    await finish(false);
+    await finish();
+    await w.settled();
+    expect(failures).toEqual(['disk full at 1']);
+    expect(saved).toEqual([2]);
+    expect(thens).toEqual([2]);
   });
 });

@@ -7,7 +7,7 @@ import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type Fro
 import { FitnessChart } from './chart';
 import { startPageWorker } from './page-worker';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
-import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type RunStore, type SavedRun } from './store';
+import { LatestWriter, RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type RunStore, type SavedRun } from './store';
 import { element, fmt } from './dom';
 
 export interface PanelHost {
@@ -89,11 +89,8 @@ export class EvolvePanel {
   readonly #workers: number;
   #coordinator: Worker | null = null;
   #store: RunStore | null = null;
-  /** The write to IndexedDB under way (resolves when no write is left). */
-  #saving: Promise<void> = Promise.resolve();
-  /** The newest record not yet written: only the latest is written, so writes never pile up. */
-  #unsaved: { phase: EvolvePhase; run: SavedRun } | null = null;
-  #writing = false;
+  /** Writes only the newest record to IndexedDB, so writes never pile up. */
+  #writer: LatestWriter<SavedRun> | null = null;
   /** The champion last handed to the scene, when, and one waiting for its turn. */
   #championShownAt = -Infinity;
   #championWaiting: { genome: string; note: string } | null = null;
@@ -153,6 +150,7 @@ export class EvolvePanel {
       this.#ready();
       return;
     }
+    this.#writer = new LatestWriter(this.#store, (e) => this.#host.showError(`Could not save the run: ${errorText(e)}`));
     let record: unknown;
     try {
       record = await this.#store.load();
@@ -268,10 +266,10 @@ export class EvolvePanel {
     this.#reset(this.#settings.generations);
     this.#view.phase = 'idle';
     this.#view.saved = null;
-    this.#unsaved = null;
+    this.#writer?.drop();
     this.#render();
     try {
-      await this.#saving;
+      await this.#writer?.settled();
       await this.#store?.clear();
     } catch (e) {
       this.#host.showError(`Could not discard the saved run: ${errorText(e)}`);
@@ -416,28 +414,10 @@ export class EvolvePanel {
   }
 
   #save(phase: EvolvePhase, run: SavedRun): void {
-    if (!this.#store) return;
-    this.#unsaved = { phase, run };
-    if (!this.#writing) this.#saving = this.#write(this.#store);
-  }
-
-  /** Writes the newest record until none is left. */
-  async #write(store: RunStore): Promise<void> {
-    this.#writing = true;
-    try {
-      for (let next = this.#unsaved; next; next = this.#unsaved) {
-        this.#unsaved = null;
-        try {
-          await store.save(next.run);
-          this.#view.saved = { generation: next.run.generation, phase: next.phase };
-        } catch (e) {
-          this.#host.showError(`Could not save the run: ${errorText(e)}`);
-        }
-      }
-    } finally {
-      this.#writing = false;
+    this.#writer?.write(run, () => {
+      this.#view.saved = { generation: run.generation, phase };
       this.#render();
-    }
+    });
   }
 
   #render(): void {

@@ -253,7 +253,7 @@ export class LatestWriter<T> {
   readonly #store: RunStore<T>;
   readonly #failed: (e: unknown) => void;
   readonly #written: (record: T) => void;
-  #next: T | null = null;
+  #next: { record: T; then: (() => void) | undefined } | null = null;
   #writing: Promise<void> | null = null;
 
   /** `written` hears of each record once it is stored. */
@@ -263,9 +263,15 @@ export class LatestWriter<T> {
     this.#written = written;
   }
 
-  write(record: T): void {
-    this.#next = record;
+  /** Writes `record` unless a newer one comes first; `then` runs once it is stored. */
+  write(record: T, then?: () => void): void {
+    this.#next = { record, then };
     this.#writing ??= this.#drain();
+  }
+
+  /** Forgets the record waiting to be written (one being written still ends). */
+  drop(): void {
+    this.#next = null;
   }
 
   /** Resolves once everything given has been written (or failed). */
@@ -275,11 +281,12 @@ export class LatestWriter<T> {
 
   async #drain(): Promise<void> {
     try {
-      for (let r = this.#next; r !== null; r = this.#next) {
+      for (let n = this.#next; n !== null; n = this.#next) {
         this.#next = null;
         try {
-          await this.#store.save(r);
-          this.#written(r);
+          await this.#store.save(n.record);
+          this.#written(n.record);
+          n.then?.();
         } catch (e) {
           this.#failed(e);
         }
