@@ -7,7 +7,8 @@
 // order, and the page hears of every batch (`evolve-progress`) and of every
 // generation, pause and end (`evolve-snapshot`, with the state to save). The
 // result is a function of the settings only: how many workers there are, and
-// which of them evaluates what, changes nothing.
+// which of them evaluates what, changes nothing. What it does with the pool's
+// messages and failures it shares with stage 2's trainer (generation-work.ts).
 import {
   assertNever,
   errorText,
@@ -23,6 +24,7 @@ import {
   type FromEvaluator,
   type ToCoordinator,
 } from '../shared/protocol';
+import { GenerationWork, type Current } from './generation-work';
 import { EvalPool, tellBatch, type Batch } from './pool';
 import { GenerationSchedule } from './schedule';
 
@@ -99,13 +101,27 @@ export function resultsJson(results: readonly EvalResult[]): string {
 
 export class Coordinator {
   readonly #deps: CoordinatorDeps;
+  readonly #work: GenerationWork<EvalItem>;
   readonly #pool: EvalPool;
   #runs = 0;
   #run: Run | null = null;
 
   constructor(deps: CoordinatorDeps) {
     this.#deps = deps;
-    this.#pool = new EvalPool(deps.now);
+    this.#work = new GenerationWork<EvalItem>(
+      {
+        current: () => this.#current(),
+        respawn: (worker) => deps.respawn(worker),
+        fault: (worker, fault) => deps.send(worker, { type: 'eval-fault', fault }),
+        pump: () => this.#pump(),
+        ready: () => this.#progress(),
+        results: (batch, results, schedule) => this.#results(batch, results, schedule),
+        lost: (report, left) => this.#lost(report, left),
+        failed: (message) => this.#stop('evaluate', message),
+      },
+      deps.now,
+    );
+    this.#pool = this.#work.pool;
   }
 
   /** Workers of the pool that have not failed. */
@@ -133,7 +149,7 @@ export class Coordinator {
         this.#continue();
         return;
       case 'pool-fault':
-        if (this.#pool.alive(msg.worker)) this.#deps.send(msg.worker, { type: 'eval-fault', fault: msg.fault });
+        this.#work.fault(msg.worker, msg.fault);
         return;
       default:
         assertNever(msg);
@@ -142,49 +158,30 @@ export class Coordinator {
 
   /** A message from pool worker `worker`. */
   fromEvaluator(worker: number, msg: FromEvaluator): void {
-    if (!this.#pool.alive(worker)) return;
-    switch (msg.type) {
-      case 'eval-ready':
-        this.#pool.setReady(worker);
-        this.#progress();
-        this.#pump();
-        return;
-      case 'eval-results':
-        this.#pool.noteMemory(worker, msg.memory);
-        this.#results(worker, msg.batch, msg.results);
-        return;
-      case 'eval-error':
-        if (msg.batch === null) this.workerFailed(worker, msg.message);
-        else this.#batchFailed(worker, msg.batch, msg.message);
-        return;
-      default:
-        assertNever(msg);
-    }
+    this.#work.fromEvaluator(worker, msg);
   }
 
-  /**
-   * Pool worker `worker` is gone (it could not load, crashed or hung): its work
-   * waits again, and a new worker takes its place if it had been working.
-   */
+  /** Pool worker `worker` is gone (it could not load, crashed or hung): see `GenerationWork.workerFailed`. */
   workerFailed(worker: number, message: string): void {
-    const lost = this.#pool.lose(worker, message);
-    if (!lost) return;
-    for (const batch of lost.held) this.#giveBack(batch);
-    if (lost.replaced) this.#deps.respawn(worker);
-    const run = this.#run;
-    if (lost.left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
-      run.phase = 'paused';
-      this.#error('worker', `${lost.report}; the run is paused (continue it to try new workers)`);
-      this.#snapshot();
-      return;
-    }
-    this.#error('worker', lost.report);
-    this.#pump();
+    this.#work.workerFailed(worker, message);
   }
 
   /** The watchdog (called about once a second): a worker whose batch is long overdue is hung. */
   tick(): void {
-    for (const worker of this.#pool.overdue()) this.workerFailed(worker, 'it stopped answering (hung)');
+    this.#work.tick();
+  }
+
+  /** A worker was lost; with none left the run pauses (continuing tries new workers). */
+  #lost(report: string, left: number): void {
+    const run = this.#run;
+    if (left === 0 && run && (run.phase === 'running' || run.phase === 'pausing')) {
+      run.phase = 'paused';
+      this.#error('worker', `${report}; the run is paused (continue it to try new workers)`);
+      this.#snapshot();
+      return;
+    }
+    this.#error('worker', report);
+    this.#pump();
   }
 
   /** Frees the run. */
@@ -291,29 +288,15 @@ export class Coordinator {
     );
   }
 
-  /** Takes batch `id` back from its worker; returns it if it belongs to the current generation. */
-  #takeBatch(worker: number, id: number): Batch | null {
-    const batch = this.#pool.take(worker, id);
-    if (!batch) return null;
+  /** The generation under way, for `GenerationWork`. */
+  #current(): Current<EvalItem> | null {
     const run = this.#run;
-    if (!run || batch.run !== this.#runs || !run.schedule || batch.generation !== run.evolution.generation()) return null;
-    return batch;
+    return run?.schedule ? { run: this.#runs, generation: run.evolution.generation(), schedule: run.schedule } : null;
   }
 
-  /** Batch `batch`, no longer out, waits again if it belongs to the current generation. */
-  #giveBack(batch: Batch): void {
+  #results(batch: Batch, results: readonly EvalResult[], schedule: GenerationSchedule): void {
     const run = this.#run;
-    if (run?.schedule && batch.run === this.#runs && batch.generation === run.evolution.generation()) run.schedule.giveBack(batch.indices);
-  }
-
-  #results(worker: number, id: number, results: readonly EvalResult[]): void {
-    const batch = this.#takeBatch(worker, id);
-    const run = this.#run;
-    if (!batch || !run?.schedule) {
-      this.#pump(); // a stale batch: its worker has room again
-      return;
-    }
-    const schedule = run.schedule;
+    if (!run) return;
     let ended: boolean;
     try {
       ended = tellBatch(schedule, batch, results, (accepted) => run.evolution.tellJson(resultsJson(accepted)));
@@ -340,27 +323,6 @@ export class Coordinator {
       this.#progress();
     }
     this.#pump();
-  }
-
-  /**
-   * A batch failed in its worker. The first time, the worker is suspect (a
-   * wasm trap can leave its instance broken): it is replaced and the batch is
-   * redone elsewhere. A second failure of the same individuals is theirs: the
-   * run pauses and says why.
-   */
-  #batchFailed(worker: number, id: number, message: string): void {
-    const batch = this.#takeBatch(worker, id);
-    const schedule = this.#run?.schedule;
-    if (!batch || !schedule) {
-      this.#pump();
-      return;
-    }
-    schedule.giveBack(batch.indices);
-    if (schedule.firstFailure(batch.indices)) {
-      this.workerFailed(worker, `evaluation failed (${message})`);
-      return;
-    }
-    this.#stop('evaluate', `evaluation failed: ${message}`);
   }
 
   /** Pauses the run after a failure and says why (continuing retries). */

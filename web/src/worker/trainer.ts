@@ -7,6 +7,7 @@
 // (`Training.context_json()`, fetched again after every generation because its
 // checktime changes); the reports are told back by index, in any order, as the
 // exact text the workers sent. The result is a function of the settings only.
+// The pool's messages and failures are handled as in stage 1 (generation-work.ts).
 import {
   assertNever,
   errorText,
@@ -19,6 +20,7 @@ import {
   type ToTrainer,
 } from '../shared/protocol';
 import { poolSize } from './coordinator';
+import { GenerationWork, type Current } from './generation-work';
 import { EvalPool, tellBatch, type Batch } from './pool';
 import { GenerationSchedule } from './schedule';
 
@@ -72,13 +74,27 @@ export function reportsJson(results: readonly EvalResult[]): string {
 
 export class Trainer {
   readonly #deps: TrainerDeps;
+  readonly #work: GenerationWork<{ index: number }>;
   readonly #pool: EvalPool;
   #runs = 0;
   #run: Run | null = null;
 
   constructor(deps: TrainerDeps) {
     this.#deps = deps;
-    this.#pool = new EvalPool(deps.now);
+    this.#work = new GenerationWork<{ index: number }>(
+      {
+        current: () => this.#current(),
+        respawn: (worker) => deps.respawn(worker),
+        fault: (worker, fault) => deps.send(worker, { type: 'eval-fault', fault }),
+        pump: () => this.#pump(),
+        ready: () => {},
+        results: (batch, results, schedule) => this.#results(batch, results, schedule),
+        lost: (report, left) => this.#lost(report, left),
+        failed: (message) => this.#stop(message),
+      },
+      deps.now,
+    );
+    this.#pool = this.#work.pool;
   }
 
   get workers(): number {
@@ -98,7 +114,7 @@ export class Trainer {
         this.#start(msg.workers, () => this.#deps.restore(msg.state), 'Could not resume the saved training');
         return;
       case 'pool-fault':
-        if (this.#pool.alive(msg.worker)) this.#deps.send(msg.worker, { type: 'eval-fault', fault: msg.fault });
+        this.#work.fault(msg.worker, msg.fault);
         return;
       case 'train-stop': {
         const run = this.#run;
@@ -113,42 +129,27 @@ export class Trainer {
   }
 
   fromEvaluator(worker: number, msg: FromEvaluator): void {
-    if (!this.#pool.alive(worker)) return;
-    switch (msg.type) {
-      case 'eval-ready':
-        this.#pool.setReady(worker);
-        this.#pump();
-        return;
-      case 'eval-results':
-        this.#pool.noteMemory(worker, msg.memory);
-        this.#results(worker, msg.batch, msg.results);
-        return;
-      case 'eval-error':
-        if (msg.batch === null) this.workerFailed(worker, msg.message);
-        else this.#batchFailed(worker, msg.batch, msg.message);
-        return;
-      default:
-        assertNever(msg);
-    }
+    this.#work.fromEvaluator(worker, msg);
   }
 
-  /** Pool worker `worker` is gone: its work waits again, and a new worker takes its place if it had been working. */
+  /** Pool worker `worker` is gone: see `GenerationWork.workerFailed`. */
   workerFailed(worker: number, message: string): void {
-    const lost = this.#pool.lose(worker, message);
-    if (!lost) return;
-    for (const batch of lost.held) this.#giveBack(batch);
-    if (lost.replaced) this.#deps.respawn(worker);
-    if (lost.left === 0) {
-      this.#stop(lost.report);
-      return;
-    }
-    this.#error(lost.report);
-    this.#pump();
+    this.#work.workerFailed(worker, message);
   }
 
   /** The watchdog (called about once a second): a worker whose batch is long overdue is hung. */
   tick(): void {
-    for (const worker of this.#pool.overdue()) this.workerFailed(worker, 'it stopped answering (hung)');
+    this.#work.tick();
+  }
+
+  /** A worker was lost; with none left training stops. */
+  #lost(report: string, left: number): void {
+    if (left === 0) {
+      this.#stop(report);
+      return;
+    }
+    this.#error(report);
+    this.#pump();
   }
 
   close(): void {
@@ -222,27 +223,15 @@ export class Trainer {
     );
   }
 
-  #takeBatch(worker: number, id: number): Batch | null {
-    const batch = this.#pool.take(worker, id);
-    if (!batch) return null;
+  /** The generation under way, for `GenerationWork`. */
+  #current(): Current<{ index: number }> | null {
     const run = this.#run;
-    if (!run || batch.run !== this.#runs || !run.schedule || batch.generation !== run.training.generation()) return null;
-    return batch;
+    return run?.schedule ? { run: this.#runs, generation: run.training.generation(), schedule: run.schedule } : null;
   }
 
-  #giveBack(batch: Batch): void {
+  #results(batch: Batch, results: readonly EvalResult[], schedule: GenerationSchedule<{ index: number }>): void {
     const run = this.#run;
-    if (run?.schedule && batch.run === this.#runs && batch.generation === run.training.generation()) run.schedule.giveBack(batch.indices);
-  }
-
-  #results(worker: number, id: number, results: readonly EvalResult[]): void {
-    const batch = this.#takeBatch(worker, id);
-    const run = this.#run;
-    if (!batch || !run?.schedule) {
-      this.#pump();
-      return;
-    }
-    const schedule = run.schedule;
+    if (!run) return;
     let ended: boolean;
     try {
       ended = tellBatch(schedule, batch, results, (accepted) => run.training.tellJson(reportsJson(accepted)));
@@ -261,22 +250,6 @@ export class Trainer {
       this.#progress();
     }
     this.#pump();
-  }
-
-  /** As the stage-1 coordinator's: a first failure replaces the worker and redoes the batch, a second stops. */
-  #batchFailed(worker: number, id: number, message: string): void {
-    const batch = this.#takeBatch(worker, id);
-    const schedule = this.#run?.schedule;
-    if (!batch || !schedule) {
-      this.#pump();
-      return;
-    }
-    schedule.giveBack(batch.indices);
-    if (schedule.firstFailure(batch.indices)) {
-      this.workerFailed(worker, `evaluation failed (${message})`);
-      return;
-    }
-    this.#stop(`evaluation failed: ${message}`);
   }
 
   /** Stops the run after a failure and says why. */
