@@ -7,53 +7,30 @@
 // staying after a tiny run of each stage, and their CSV downloads.
 // Run after `vite build`: node --test --test-concurrency=1 tests/browser/classroom.test.mjs
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { readFileSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { PNG } from 'pngjs';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
+import { openPage, waiter } from './harness.mjs';
 
-const DIST = fileURLToPath(new URL('../../dist/', import.meta.url));
 const PNG_MAGIC = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
 
 describe('the classroom controls in Chromium', () => {
-  let server;
-  let browser;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch({ width: 1280, height: 800 });
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()}`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ page, close } = await openPage({ width: 1280, height: 800, problems }));
     await waitFor('the creature swims', () => (window.__evoswim?.steps() ?? 0) >= 3, undefined, 60_000);
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
+  after(() => close?.());
 
   const hook = (name, ...args) => page.evaluate(([n, a]) => window.__evoswim[n](...a), [name, args]);
   const steps = () => hook('steps');
   const classroom = () => hook('classroom');
 
-  async function waitFor(what, fn, arg, timeout = 30_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 50 });
-    } catch (e) {
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      throw new Error(`${what}: ${e.message}\nerror element: ${JSON.stringify(error)}\npage problems:\n  ${problems.join('\n  ')}`);
-    }
-  }
+  const waitFor = waiter(() => page, problems, { timeout: 30_000, polling: 50 });
 
   /** Focus on nothing in particular, as after clicking the page's background. */
   const blur = () => page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());

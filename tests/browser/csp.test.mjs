@@ -5,12 +5,11 @@
 // and imported, and stage 1 runs in its workers to the end, with no violation.
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT } from './paths.mjs';
 
 /** The policy the README recommends; the page must need nothing more. */
 const CSP = [
@@ -27,43 +26,29 @@ const CSP = [
 
 describe('the page under a strict Content-Security-Policy in Chromium', () => {
   let server;
-  let browser;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST, '/evoswim/', { headers: { 'content-security-policy': CSP } });
-    browser = await launch();
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text().slice(0, 300)}`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    // Every violation the document sees (workers' own loads show as failed runs below).
-    await page.addInitScript(() => {
-      window.__violations = [];
-      document.addEventListener('securitypolicyviolation', (e) => window.__violations.push(`${e.violatedDirective} ${e.blockedURI}`));
-    });
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, page, close } = await openPage({
+      headers: { 'content-security-policy': CSP },
+      problems,
+      // Every violation the document sees (workers' own loads show as failed runs below).
+      prepare: (browser) =>
+        browser.page.addInitScript(() => {
+          window.__violations = [];
+          document.addEventListener('securitypolicyviolation', (e) => window.__violations.push(`${e.violatedDirective} ${e.blockedURI}`));
+        }),
+    }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
-
-  async function waitFor(what, fn, arg, timeout = 60_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
-    } catch (e) {
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      throw new Error(`${what}: ${e.message}\nerror element: ${JSON.stringify(error)}\nproblems:\n  ${problems.join('\n  ')}`);
-    }
-  }
+  after(() => close?.());
 
   const violations = () => page.evaluate(() => window.__violations);
   const errorText = async () => ((await page.getByTestId('error').isVisible()) ? ((await page.getByTestId('error').textContent()) ?? '') : '');
+
+  const waitFor = waiter(() => page, problems, { state: async () => ({ violations: await violations() }) });
 
   it('is served with the policy, and the creature swims', async () => {
     const response = await page.request.get(server.url);

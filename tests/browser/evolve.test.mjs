@@ -8,11 +8,10 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST, NATIVE } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT, NATIVE } from './paths.mjs';
 
 // So many generations (the form's maximum) that no machine finishes them while
 // the test pauses, reloads and resumes: a run of 100 took 3 s on a fast CI
@@ -22,26 +21,15 @@ const SETTINGS = { seed: 1, population: 10, generations: 100_000, steps: 2000 };
 
 describe('stage 1 evolution in Chromium', () => {
   let server;
-  let browser;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch();
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, page, close } = await openPage({ problems }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
+  after(() => close?.());
 
   const evolution = () => page.evaluate(() => window.__evoswim.evolution());
   const generation = async () => {
@@ -51,18 +39,7 @@ describe('stage 1 evolution in Chromium', () => {
   };
 
   /** Waits for `fn` in the page; on a time-out says where evolution stood and what the page said. */
-  async function waitFor(what, fn, arg, timeout = 120_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
-    } catch (e) {
-      const state = await evolution().catch(() => '?');
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      throw new Error(
-        `${what}: ${e.message}\nevolution: ${JSON.stringify({ ...state, history: undefined })}\nerror element: ${JSON.stringify(error)}\n` +
-          `page problems:\n  ${problems.join('\n  ')}`,
-      );
-    }
-  }
+  const waitFor = waiter(() => page, problems, { timeout: 120_000, state: async () => ({ evolution: { ...(await evolution()), history: undefined } }) });
 
   /** The chart's canvas: drawn (many pixels set) and showing the best line's yellow. */
   async function chartPixels() {

@@ -16,9 +16,8 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { PNG } from 'pngjs';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST, NATIVE } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT, NATIVE } from './paths.mjs';
 
 const SCREENSHOT = process.env.EVOSWIM_SCREENSHOT ? resolve(ROOT, process.env.EVOSWIM_SCREENSHOT) : join(ROOT, 'test-results', 'screenshot.png');
 const read = (p) => readFileSync(join(ROOT, 'public', p), 'utf8');
@@ -38,28 +37,18 @@ function nativeSwim(file, steps) {
 
 describe('the gallery, export and import in Chromium', () => {
   let server;
-  let browser;
   let page;
+  let close;
   let tmp;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
     tmp = mkdtempSync(join(tmpdir(), 'evoswim-gallery-'));
-    server = await serve(DIST);
-    browser = await launch({ width: 1280, height: 800 });
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText ?? ''}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, page, close } = await openPage({ width: 1280, height: 800, problems, failedRequests: true }));
   });
 
   after(async () => {
-    await browser?.close();
-    await server?.close();
+    await close?.();
     if (tmp) rmSync(tmp, { recursive: true, force: true });
   });
 
@@ -68,17 +57,13 @@ describe('the gallery, export and import in Chromium', () => {
   const errorText = async () => ((await page.getByTestId('error').isVisible()) ? ((await page.getByTestId('error').textContent()) ?? '') : '');
 
   /** Waits for `fn` in the page; on a time-out says what the page showed. */
-  async function waitFor(what, fn, arg, timeout = 60_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 50 });
-    } catch (e) {
-      const m = await measured().catch(() => '?');
-      throw new Error(
-        `${what}: ${e.message}\nmeasured: ${JSON.stringify({ ...m, genome: m?.genome?.slice?.(0, 60) })}\nerror element: ${JSON.stringify(await errorText().catch(() => '?'))}\n` +
-          `note: ${JSON.stringify(await page.getByTestId('creature-note').textContent().catch(() => '?'))}\npage problems:\n  ${problems.join('\n  ')}`,
-      );
-    }
-  }
+  const waitFor = waiter(() => page, problems, {
+    polling: 50,
+    state: async (p) => {
+      const m = await measured();
+      return { measured: { ...m, genome: m?.genome?.slice?.(0, 60) }, note: await p.getByTestId('creature-note').textContent() };
+    },
+  });
 
   const waitSteps = (n, timeout) => waitFor(`${n} steps`, (k) => (window.__evoswim?.steps() ?? 0) >= k, n, timeout);
 

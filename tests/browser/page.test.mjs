@@ -2,15 +2,11 @@
 // creature, the canvas is drawn with the creature visible, and it moves.
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
-import { existsSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { writeFileSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
-import { fileURLToPath } from 'node:url';
 import { PNG } from 'pngjs';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
+import { openPage, waiter } from './harness.mjs';
 
-const DIST = fileURLToPath(new URL('../../dist/', import.meta.url));
 const SHOT = process.env.EVOSWIM_SHOT; // save the first screenshot here, to look at
 
 /** Pixel statistics of a PNG screenshot. */
@@ -41,29 +37,16 @@ function changedPixels(a, b) {
 
 describe('the page in Chromium', () => {
   let server;
-  let browser;
   let context;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch();
-    ({ context, page } = browser);
-    page.on('console', (msg) => {
-      // Warnings are SwiftShader's noise ("GPU stall due to ReadPixels"); errors count.
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    page.on('requestfailed', (req) => problems.push(`request failed: ${req.url()} ${req.failure()?.errorText ?? ''}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, context, page, close } = await openPage({ problems, failedRequests: true }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
+  after(() => close?.());
 
   /** Asserts, and on failure shows what the page said. */
   function check(fn) {
@@ -78,19 +61,11 @@ describe('the page in Chromium', () => {
   /** Console errors and warnings, less the expected 404 while no reference.json ships. */
   const unexpected = () => problems.filter((p) => !p.includes('creatures/reference.json'));
 
+  const waitFor = waiter(() => page, problems, {
+    state: async (p) => ({ note: await p.getByTestId('creature-note').textContent(), requests: server.requests }),
+  });
   /** Waits for the worker to report at least `n` steps; explains a time-out. */
-  async function waitForSteps(n, timeout = 60_000) {
-    try {
-      await page.waitForFunction((k) => (window.__evoswim?.steps() ?? 0) >= k, n, { timeout });
-    } catch (e) {
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      const note = await page.getByTestId('creature-note').textContent().catch(() => '?');
-      throw new Error(
-        `the worker did not reach ${n} steps: ${e.message}\nerror element: ${JSON.stringify(error)}\nnote: ${JSON.stringify(note)}\n` +
-          `requests: ${JSON.stringify(server.requests)}\npage problems:\n  ${problems.join('\n  ')}`,
-      );
-    }
-  }
+  const waitForSteps = (n, timeout) => waitFor(`the worker did not reach ${n} steps`, (k) => (window.__evoswim?.steps() ?? 0) >= k, n, timeout);
 
   it('loads under a sub-path and the worker steps the creature', async () => {
     await waitForSteps(1);

@@ -10,9 +10,8 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST, NATIVE } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT, NATIVE } from './paths.mjs';
 
 // Both long enough that faults and reloads land mid-run, on a fast machine too:
 // the faults are injected at generation 1 or later, and a run of 30 generations
@@ -29,38 +28,26 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
   let server;
   let browser;
   let page;
+  let watch;
+  let close;
   let dir;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
     dir = mkdtempSync(join(tmpdir(), 'evoswim-recovery-'));
-    server = await serve(DIST);
-    browser = await launch();
-    page = browser.page;
-    watch(page);
-    await page.goto(`${server.url}?workers=2`, { waitUntil: 'load' });
+    // Only uncaught errors count: the faults injected here are reported on the console.
+    ({ server, browser, page, watch, close } = await openPage({ query: '?workers=2', problems, consoleErrors: false }));
   });
 
   after(async () => {
-    await browser?.close();
-    await server?.close();
+    await close?.();
     if (dir) rmSync(dir, { recursive: true, force: true });
   });
 
-  function watch(p) {
-    p.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-  }
-
-  async function waitFor(what, fn, arg, timeout = 120_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
-    } catch (e) {
-      const state = await page.evaluate(() => ({ evolution: window.__evoswim.evolution(), training: window.__evoswim.training() })).catch(() => '?');
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      throw new Error(`${what}: ${e.message}\nstate: ${JSON.stringify(state)}\nerror element: ${JSON.stringify(error)}\nproblems:\n  ${problems.join('\n  ')}`);
-    }
-  }
+  const waitFor = waiter(() => page, problems, {
+    timeout: 120_000,
+    state: (p) => p.evaluate(() => ({ evolution: window.__evoswim.evolution(), training: window.__evoswim.training() })),
+  });
 
   async function fill(prefix, settings) {
     for (const [k, v] of Object.entries(settings)) await page.getByTestId(`${prefix}-${k}`).fill(String(v));

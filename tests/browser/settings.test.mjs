@@ -13,48 +13,28 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST, NATIVE } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT, NATIVE } from './paths.mjs';
 
 /** A tiny stage-1 run. */
 const TINY = { population: 4, generations: 2, steps: 20 };
 
 describe('the settings and explain panels in Chromium', () => {
   let server;
-  let browser;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch({ width: 1280, height: 860 });
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, page, close } = await openPage({ width: 1280, height: 860, problems }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
+  after(() => close?.());
 
   const view = () => page.evaluate(() => window.__evoswim.settings());
   const errorText = async () => ((await page.getByTestId('error').isVisible()) ? ((await page.getByTestId('error').textContent()) ?? '') : '');
 
-  async function waitFor(what, fn, arg, timeout = 60_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 50 });
-    } catch (e) {
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      const s = await view().catch(() => '?');
-      throw new Error(`${what}: ${e.message}\nerror element: ${JSON.stringify(error)}\nsettings: ${JSON.stringify(s)}\npage problems:\n  ${problems.join('\n  ')}`);
-    }
-  }
+  const waitFor = waiter(() => page, problems, { polling: 50, state: async () => ({ settings: await view() }) });
 
   /** The text input of a panel control, its folder opened first. */
   async function control(testid, tag = 'input') {

@@ -12,9 +12,8 @@ import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { deflateRawSync } from 'node:zlib';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST, NATIVE } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
+import { ROOT, NATIVE } from './paths.mjs';
 
 const publicFile = (p) => join(ROOT, 'public', p);
 const read = (p) => readFileSync(publicFile(p), 'utf8');
@@ -25,46 +24,29 @@ const pack = (text) => deflateRawSync(Buffer.isBuffer(text) ? text : Buffer.from
 
 describe('share links in Chromium', () => {
   let server;
-  let browser;
   let context;
   let page;
+  let watch;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch({ width: 1100, height: 700 });
-    ({ context, page } = browser);
-    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(server.url).origin });
-    watch(page);
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ server, context, page, watch, close } = await openPage({
+      width: 1100,
+      height: 700,
+      problems,
+      prepare: (browser, srv) => browser.context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin: new URL(srv.url).origin }),
+    }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
-
-  function watch(p) {
-    p.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    p.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-  }
+  after(() => close?.());
 
   const hook = (p, name) => p.evaluate((n) => window.__evoswim[n](), name);
   const errorOf = async (p) => ((await p.getByTestId('error').isVisible()) ? ((await p.getByTestId('error').textContent()) ?? '') : '');
 
-  async function waitFor(p, what, fn, arg, timeout = 60_000) {
-    try {
-      await p.waitForFunction(fn, arg, { timeout, polling: 50 });
-    } catch (e) {
-      throw new Error(
-        `${what}: ${e.message}\nerror element: ${JSON.stringify(await errorOf(p).catch(() => '?'))}\n` +
-          `note: ${JSON.stringify(await p.getByTestId('creature-note').textContent().catch(() => '?'))}\npage problems:\n  ${problems.join('\n  ')}`,
-      );
-    }
-  }
+  /** Waits for `fn` in page `p`; on a time-out says what it showed. */
+  const waitFor = (p, what, fn, arg, timeout) =>
+    waiter(() => p, problems, { polling: 50, state: async () => ({ note: await p.getByTestId('creature-note').textContent() }) })(what, fn, arg, timeout);
 
   async function choose(id) {
     const item = MANIFEST.items.find((i) => i.id === id);

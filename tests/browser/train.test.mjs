@@ -5,49 +5,25 @@
 // marker moving and centre-of-mass dots left behind.
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
-import { existsSync } from 'node:fs';
-import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { launch } from './chromium.mjs';
-import { serve } from './server.mjs';
-import { ROOT, DIST } from './paths.mjs';
+import { openPage, waiter } from './harness.mjs';
 
 const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
 
 describe('stage 2: the path editor and training in Chromium', () => {
-  let server;
-  let browser;
   let page;
+  let close;
   const problems = [];
 
   before(async () => {
-    assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-    server = await serve(DIST);
-    browser = await launch();
-    page = browser.page;
-    page.on('console', (msg) => {
-      if (msg.type() === 'error') problems.push(`console.error: ${msg.text()} (${msg.location().url || 'page'})`);
-    });
-    page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
-    await page.goto(server.url, { waitUntil: 'load' });
+    ({ page, close } = await openPage({ problems }));
   });
 
-  after(async () => {
-    await browser?.close();
-    await server?.close();
-  });
+  after(() => close?.());
 
   const hook = (name) => page.evaluate((n) => window.__evoswim[n](), name);
 
-  async function waitFor(what, fn, arg, timeout = 45_000) {
-    try {
-      await page.waitForFunction(fn, arg, { timeout, polling: 100 });
-    } catch (e) {
-      const training = await hook('training').catch(() => '?');
-      const error = await page.getByTestId('error').textContent().catch(() => '?');
-      throw new Error(`${what}: ${e.message}\ntraining: ${JSON.stringify(training)}\nerror element: ${JSON.stringify(error)}\npage problems:\n  ${problems.join('\n  ')}`);
-    }
-  }
+  const waitFor = waiter(() => page, problems, { timeout: 45_000, state: async () => ({ training: await hook('training') }) });
 
   it('loads a preset path into the editor and draws it', async () => {
     await waitFor('the s-curve loads at start', () => window.__evoswim?.path().length === 41);
