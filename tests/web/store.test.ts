@@ -108,19 +108,23 @@ describe('the latest-record writer', () => {
     expect(saved).toEqual([1, 4, 5]);
   });
 
-  it('forgets the waiting record on drop, and settles after the write under way', async () => {
+  it('on clear, forgets the waiting record and empties the store after the write under way', async () => {
     const { store, saved, finish } = slowStore();
+    let cleared = 0;
+    store.clear = async () => {
+      cleared = saved.length;
+    };
     const w = new LatestWriter(store, (e) => expect.unreachable(String(e)));
     w.write(1);
     w.write(2);
-    w.drop();
-    let settled = false;
-    void w.settled().then(() => (settled = true));
+    let done = false;
+    void w.clear().then(() => (done = true));
     await new Promise((r) => setTimeout(r, 0));
-    expect(settled).toBe(false);
+    expect(done).toBe(false);
     await finish();
-    expect(settled).toBe(true);
+    expect(done).toBe(true);
     expect(saved).toEqual([1]);
+    expect(cleared).toBe(1); // after record 1 was stored, not before
   });
 
   it('reports a failed write and goes on with the next record', async () => {

@@ -266,11 +266,9 @@ export class EvolvePanel {
     this.#reset(this.#settings.generations);
     this.#view.phase = 'idle';
     this.#view.saved = null;
-    this.#writer?.drop();
     this.#render();
     try {
-      await this.#writer?.settled();
-      await this.#store?.clear();
+      await this.#writer?.clear();
     } catch (e) {
       this.#host.showError(`Could not discard the saved run: ${errorText(e)}`);
     }

@@ -269,9 +269,11 @@ export class LatestWriter<T> {
     this.#writing ??= this.#drain();
   }
 
-  /** Forgets the record waiting to be written (one being written still ends). */
-  drop(): void {
+  /** Forgets the record waiting to be written, waits for the one being written, then empties the store. */
+  async clear(): Promise<void> {
     this.#next = null;
+    await this.#writing;
+    await this.#store.clear();
   }
 
   /** Resolves once everything given has been written (or failed). */

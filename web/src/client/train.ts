@@ -196,8 +196,7 @@ export class TrainPanel {
     this.#hideOffer();
     this.#render();
     try {
-      await this.#writer?.settled();
-      await this.#store?.clear();
+      await this.#writer?.clear();
     } catch (e) {
       this.#host.showError(`Could not discard the saved training: ${errorText(e)}`);
     }
