@@ -6,33 +6,16 @@
 // software (SwiftShader) on the same cores as the workers, so a real GPU
 // does better. Prints one JSON object.
 //   node scripts/fps-page.mjs [--seconds 5] [--workers 2]
-import { existsSync } from 'node:fs';
-import { join } from 'node:path';
-import { launch } from '../tests/browser/chromium.mjs';
-import { serve } from '../tests/browser/server.mjs';
-import { UsageError, parseFlags, runCli } from './lib/args.mjs';
-import { ROOT } from './lib/proc.mjs';
-
-function whole(flags, name, fallback) {
-  const v = flags.get(name);
-  if (v === undefined) return fallback;
-  const n = Number(v);
-  if (!Number.isSafeInteger(n) || n < 1) throw new UsageError(name, `${v} is not a whole number >= 1`);
-  return n;
-}
+import { openPage } from '../tests/browser/harness.mjs';
+import { parseFlags, runCli, wholeFlag } from './lib/args.mjs';
 
 runCli(async (argv) => {
   const flags = parseFlags(argv, ['--seconds', '--workers']);
-  const seconds = whole(flags, '--seconds', 5);
-  const workers = whole(flags, '--workers', 2);
-  const dist = join(ROOT, 'dist');
-  if (!existsSync(join(dist, 'index.html'))) throw new Error('dist/ is missing: run `npm run build` first');
-  const server = await serve(dist);
+  const seconds = wholeFlag(flags, '--seconds', 5);
+  const workers = wholeFlag(flags, '--workers', 2);
   const [width, height] = (process.env.FPS_VIEWPORT ?? '1280x800').split('x').map(Number);
-  const browser = await launch({ width, height });
+  const { page, close } = await openPage({ width, height, query: `?workers=${workers}`, consoleErrors: false });
   try {
-    const page = browser.page;
-    await page.goto(`${server.url}?workers=${workers}`, { waitUntil: 'load' });
     await page.waitForFunction(() => window.__evoswim.steps() > 20, null, { timeout: 60_000 });
     const fps = () =>
       page.evaluate(
@@ -58,7 +41,6 @@ runCli(async (argv) => {
     process.stdout.write(`${JSON.stringify({ seconds, workers, fps_idle: Math.round(idle * 10) / 10, fps_evolving: Math.round(evolving * 10) / 10, steps_shown: steps })}\n`);
     return 0;
   } finally {
-    await browser.close();
-    await server.close();
+    await close();
   }
 });

@@ -7,37 +7,18 @@
 // collection (Chrome DevTools Protocol). Prints one JSON object.
 //   node scripts/soak.mjs [--generations 1000] [--population 10] [--steps 20] [--workers 2] [--seed 1]
 // Run `npm run build` first.
-import { existsSync } from 'node:fs';
-import { join } from 'node:path';
-import { launch } from '../tests/browser/chromium.mjs';
-import { serve } from '../tests/browser/server.mjs';
-import { UsageError, runCli } from './lib/args.mjs';
-import { ROOT } from './lib/proc.mjs';
+import { openPage } from '../tests/browser/harness.mjs';
+import { parseFlags, runCli, wholeFlag } from './lib/args.mjs';
+import { RUN_FLAGS } from './lib/page-run.mjs';
 
 const DEFAULTS = { generations: 1000, population: 10, steps: 20, workers: 2, seed: 1 };
 
-function options(argv) {
-  const o = { ...DEFAULTS };
-  for (let i = 0; i < argv.length; i++) {
-    const key = argv[i]?.replace(/^--/, '');
-    if (!key || !(key in o)) throw new UsageError(String(argv[i]), `unknown option; options: ${Object.keys(o).map((k) => `--${k}`).join(' ')}`);
-    const value = Number(argv[++i]);
-    if (!Number.isSafeInteger(value) || value < (key === 'seed' ? 0 : 1)) throw new UsageError(`--${key}`, `${argv[i]} is not a whole number`);
-    o[key] = value;
-  }
-  return o;
-}
-
 runCli(async (argv) => {
-  const o = options(argv);
-  const dist = join(ROOT, 'dist');
-  if (!existsSync(join(dist, 'index.html'))) throw new Error('dist/ is missing: run `npm run build` first');
-  const server = await serve(dist);
-  const browser = await launch();
+  const flags = parseFlags(argv, Object.keys(DEFAULTS).map((k) => `--${k}`));
+  const o = Object.fromEntries(Object.entries(DEFAULTS).map(([k, v]) => [k, wholeFlag(flags, `--${k}`, v, RUN_FLAGS[`--${k}`])]));
+  const { browser, page, close } = await openPage({ query: `?workers=${o.workers}`, consoleErrors: false });
   try {
-    const page = browser.page;
     const cdp = await browser.context.newCDPSession(page);
-    await page.goto(`${server.url}?workers=${o.workers}`, { waitUntil: 'load' });
     await page.waitForFunction(() => !document.querySelector('[data-testid="evolve-start"]').disabled, null, { timeout: 60_000 });
     for (const k of ['seed', 'population', 'generations', 'steps']) await page.getByTestId(`evolve-${k}`).fill(String(o[k]));
 
@@ -73,7 +54,6 @@ runCli(async (argv) => {
     process.stdout.write(`${JSON.stringify(result, null, 2)}\n`);
     return 0;
   } finally {
-    await browser.close();
-    await server.close();
+    await close();
   }
 });

@@ -65,6 +65,14 @@ export function parseDt(text, what = '--dt') {
   return x;
 }
 
+/** Flag `name` of `flags` as a whole number in [min, max]; `fallback` when it is not given. */
+export function wholeFlag(flags, name, fallback, [min, max] = [1, Number.MAX_SAFE_INTEGER]) {
+  const text = flags.get(name);
+  if (text === undefined) return fallback;
+  if (!/^\+?[0-9]+$/.test(text) || Number(text) < min || Number(text) > max) throw new UsageError(name, `${JSON.stringify(text)} is not a whole number in [${min}, ${max}]`);
+  return Number(text);
+}
+
 /** One line, whatever the message held. */
 export function oneLine(message) {
   return String(message).replace(/\s*[\r\n]+\s*/g, ' ').trim();
