@@ -3,6 +3,7 @@
 //! One JSON object on stdout; progress on stderr; exit 0 on success, 2 on bad input
 //! with one `error:` line naming the file or flag and the field.
 mod args;
+mod generations;
 mod progress;
 
 use args::{Args, Fail};
@@ -270,8 +271,6 @@ fn engine(a: &Args) -> Result<sim_core::physics::EngineKind, Failure> {
 
 /// Stage 1: evolves straight swimmers, evaluating each generation in parallel.
 fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
-    use rayon::prelude::*;
-    use sim_core::ga::evaluation::evaluate;
     use sim_core::ga::stage1::{EvolveSettings, Stage1};
     let a = Args::parse(
         raw,
@@ -288,31 +287,15 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
         &["--quiet", "--phase-shift", "--no-cull"],
     )?;
     // `--settings FILE`: EvolveSettings JSON (the page's settings panel can export
-    // it); the flags given override it. The seed may come from the file.
-    let (base, given) = match a.get("--settings") {
-        Some(f) => args::settings_file::<EvolveSettings>(f)?,
-        None => (EvolveSettings::default(), Vec::new()),
-    };
-    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
-        return Err(Failure::Input(
-            "--seed: required (or a \"seed\" in the --settings file)".into(),
-        ));
-    }
+    // it); the flags given override it.
+    let base: EvolveSettings = settings_with_seed(&a)?;
     let out = a.required("--out")?.to_string();
     let settings = EvolveSettings {
         seed: a.u64_or("--seed", base.seed)?,
-        population: match a.get("--population") {
-            Some(_) => a.u32_in("--population", 100, 2, 10_000)? as usize,
-            None => base.population,
-        },
-        generations: match a.get("--generations") {
-            Some(_) => a.u32_in("--generations", 100, 1, 100_000)?,
-            None => base.generations,
-        },
-        steps: match a.get("--steps") {
-            Some(_) => a.u32_in("--steps", 500, 1, MAX_STEPS)?,
-            None => base.steps,
-        },
+        population: u32_given(&a, "--population", 2, 10_000)?
+            .map_or(base.population, |n| n as usize),
+        generations: u32_given(&a, "--generations", 1, 100_000)?.unwrap_or(base.generations),
+        steps: u32_given(&a, "--steps", 1, MAX_STEPS)?.unwrap_or(base.steps),
         dt: a.f32_in("--dt", base.dt, 1e-4, 0.2)?,
         phase_shift: a.has("--phase-shift") || base.phase_shift,
         interim_cull: !a.has("--no-cull") && base.interim_cull,
@@ -323,26 +306,14 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     }
     let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
     let pool = thread_pool(threads)?;
-    let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
-    let eval = settings.eval();
+    let mut evolving = generations::Evolving {
+        run: Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?,
+        eval: settings.eval(),
+    };
     let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
     let start = std::time::Instant::now();
-    while !run.is_done() {
-        let cull = run.cull_threshold();
-        let asked = run.ask();
-        let results: Vec<_> = pool.install(|| {
-            asked
-                .par_iter()
-                .map(|(i, g)| (*i, evaluate(g, &eval, cull)))
-                .collect()
-        });
-        run.tell(results)
-            .map_err(|e| Failure::Internal(e.to_string()))?;
-        if let Some(h) = run.history.last() {
-            bar.generation(h.generation + 1, h.best, h.mean);
-        }
-    }
-    bar.finish();
+    generations::run_to_end(&mut evolving, &pool, &mut bar)?;
+    let run = evolving.run;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
     let ph = sim_core::development::develop(&champion.genotype);
@@ -399,6 +370,30 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     })))
 }
 
+/// `--settings FILE` (a stage's settings JSON) or the defaults; the seed must
+/// come from `--seed` or from the file.
+fn settings_with_seed<T: serde::de::DeserializeOwned + Default>(a: &Args) -> Result<T, Failure> {
+    let (base, given) = match a.get("--settings") {
+        Some(f) => args::settings_file::<T>(f)?,
+        None => (T::default(), Vec::new()),
+    };
+    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
+        return Err(Failure::Input(
+            "--seed: required (or a \"seed\" in the --settings file)".into(),
+        ));
+    }
+    Ok(base)
+}
+
+/// Flag `name` as a whole number in [lo, hi], if it is given. Not given, the
+/// settings file's value stands, which the settings' own `validate` checks.
+fn u32_given(a: &Args, name: &str, lo: u32, hi: u32) -> Result<Option<u32>, Failure> {
+    match a.get(name) {
+        Some(_) => Ok(Some(a.u32_in(name, lo, lo, hi)?)),
+        None => Ok(None),
+    }
+}
+
 /// The rayon pool evaluations run in; `threads` never changes a result.
 fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
     rayon::ThreadPoolBuilder::new()
@@ -413,7 +408,6 @@ fn default_threads() -> u32 {
 
 /// Stage 2: trains a brain for a creature on one path.
 fn cmd_train(raw: &[String]) -> Result<String, Failure> {
-    use rayon::prelude::*;
     use sim_core::ga::stage2::{Stage2, TrainSettings};
     let a = Args::parse(
         raw,
@@ -435,33 +429,17 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
     let creature_file = a.required("--creature")?.to_string();
     let path_file = a.required("--path")?.to_string();
     // `--settings FILE`: TrainSettings JSON (k1, k2, k3, drag_form, the GA's
-    // rates...); the flags given override it. The seed may come from the file.
-    let (base, given) = match a.get("--settings") {
-        Some(f) => args::settings_file::<TrainSettings>(f)?,
-        None => (TrainSettings::default(), Vec::new()),
-    };
-    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
-        return Err(Failure::Input(
-            "--seed: required (or a \"seed\" in the --settings file)".into(),
-        ));
-    }
+    // rates...); the flags given override it.
+    let base: TrainSettings = settings_with_seed(&a)?;
     let out = a.required("--out")?.to_string();
     let creature = load_genome(&creature_file)?;
     let path = load_path(&path_file)?;
     let settings = TrainSettings {
         seed: a.u64_or("--seed", base.seed)?,
-        population: match a.get("--population") {
-            Some(_) => a.u32_in("--population", 200, 2, 10_000)? as usize,
-            None => base.population,
-        },
-        generations: match a.get("--generations") {
-            Some(_) => a.u32_in("--generations", 100, 1, 100_000)?,
-            None => base.generations,
-        },
-        steps: match a.get("--steps") {
-            Some(_) => a.u32_in("--steps", 1000, 1, MAX_STEPS)?,
-            None => base.steps,
-        },
+        population: u32_given(&a, "--population", 2, 10_000)?
+            .map_or(base.population, |n| n as usize),
+        generations: u32_given(&a, "--generations", 1, 100_000)?.unwrap_or(base.generations),
+        steps: u32_given(&a, "--steps", 1, MAX_STEPS)?.unwrap_or(base.steps),
         hidden_factor: a.f32_in("--hidden-factor", base.hidden_factor, 1.0, 2.0)?,
         ..base
     };
@@ -484,21 +462,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         .map_err(|e| Failure::Input(e.to_string()))?
         .with_extra_paths(&extra);
     let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
-    while !run.is_done() {
-        let asked = run.ask();
-        let results: Vec<_> = pool.install(|| {
-            asked
-                .par_iter()
-                .map(|(i, w)| (*i, run.evaluate(w)))
-                .collect()
-        });
-        run.tell(results)
-            .map_err(|e| Failure::Internal(e.to_string()))?;
-        if let Some(h) = run.history.last() {
-            bar.generation(h.generation + 1, h.best, h.mean);
-        }
-    }
-    bar.finish();
+    generations::run_to_end(&mut run, &pool, &mut bar)?;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
     let mut best = run.champion_genotype().expect("champion");
