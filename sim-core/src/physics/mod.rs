@@ -196,7 +196,9 @@ impl FeatherstoneBody {
     }
 }
 
-/// The body in one of the two engines.
+/// The body in one of the two engines. The featherstone body, stepped every
+/// step, stays inline (one per world); only rapier's, the check, is boxed.
+#[allow(clippy::large_enum_variant)]
 pub enum Engine {
     Featherstone(FeatherstoneBody),
     #[cfg(feature = "rapier")]
