@@ -285,33 +285,19 @@ impl Articulation {
             sc.c = c;
             sc.rigid = inertia;
             sc.bias = pa;
-            sc.stop = None;
         }
         for i in 1..n {
             self.scratch[i].stop = self.limit_hit(i, self.qd[i], dt);
         }
-        // Passes 2 and 3; again if a hinge not held at a limit would pass it.
-        let mut a0 = Spatial::ZERO;
-        for attempt in 0..2 {
-            match self.accelerations(dt) {
-                Some(a) => a0 = a,
-                None => return false,
-            }
-            if attempt == 1 {
-                break;
-            }
-            let mut again = false;
-            for i in 1..n {
-                let sc = self.scratch[i];
-                if sc.stop.is_none() {
-                    let stop = self.limit_hit(i, self.qd[i] + sc.qdd * dt, dt);
-                    again |= stop.is_some();
-                    self.scratch[i].stop = stop;
-                }
-            }
-            if !again {
-                break;
-            }
+        // Passes 2 and 3; once more if a hinge not held at a limit would now pass it.
+        let Some(mut a0) = self.accelerations(dt) else {
+            return false;
+        };
+        if self.hold_new_stops(dt) {
+            let Some(a) = self.accelerations(dt) else {
+                return false;
+            };
+            a0 = a;
         }
         for i in 1..n {
             // Semi-implicit Euler.
@@ -329,6 +315,21 @@ impl Articulation {
         root.rotation = normalize(from_scaled_axis(root.angvel * dt) * root.rotation);
         self.update_kinematics();
         true
+    }
+
+    /// Holds at its limit, for this step, every hinge not held yet that the
+    /// accelerations just found would take past one. True if there was any.
+    fn hold_new_stops(&mut self, dt: f32) -> bool {
+        let mut any = false;
+        for i in 1..self.links.len() {
+            let sc = self.scratch[i];
+            if sc.stop.is_none() {
+                let stop = self.limit_hit(i, self.qd[i] + sc.qdd * dt, dt);
+                any |= stop.is_some();
+                self.scratch[i].stop = stop;
+            }
+        }
+        any
     }
 
     /// ABA passes 2 (inwards: articulated inertias and bias forces) and 3 (outwards:
