@@ -79,27 +79,15 @@ impl Swimmer {
     /// Every motorised DOF in body-part order, then DOF order (the order of
     /// [`crate::world::Modulation`]). Empty when the motors are off.
     pub fn dof_states(&self) -> Vec<DofState> {
-        // The part and axis of each DOF, in the order the world made its motors.
-        let owners: Vec<(usize, usize)> = self
-            .phenotype()
-            .parts
+        let modulation = self.modulation.as_ref();
+        self.motors
             .iter()
             .enumerate()
-            .filter(|(_, p)| p.parent.is_some())
-            .flat_map(|(i, p)| {
-                p.joint
-                    .iter()
-                    .flat_map(move |j| j.dofs.iter().map(move |d| (i, d.axis)))
-            })
-            .collect();
-        let modulation = self.modulation.as_ref();
-        (0..self.motors.len())
-            .map(|k| {
-                let (part, axis_index) = owners[k];
+            .map(|(k, m)| {
                 let (anchor, axis) = self.engine.hinge_frame(k);
                 DofState {
-                    part,
-                    axis_index,
+                    part: m.part,
+                    axis_index: m.axis,
                     anchor,
                     axis,
                     target: self.targets[k],

@@ -111,6 +111,9 @@ struct Momentum {
 }
 
 pub(crate) struct Motor {
+    /// The body part whose joint this DOF is, and the DOF's axis (0 x, 1 y, 2 z).
+    pub(crate) part: usize,
+    pub(crate) axis: usize,
     min: f32,
     max: f32,
     points: Vec<f32>,
@@ -181,22 +184,30 @@ impl Swimmer {
             .iter()
             .map(|b| (b.mass, b.inertia))
             .collect();
+        // Every DOF with its part, in the skeleton's hinge order.
         let dofs = phenotype
             .parts
             .iter()
-            .filter(|p| p.parent.is_some())
-            .flat_map(|p| p.joint.iter().flat_map(|j| j.dofs.iter()));
+            .enumerate()
+            .filter(|(_, p)| p.parent.is_some())
+            .flat_map(|(i, p)| {
+                p.joint
+                    .iter()
+                    .flat_map(move |j| j.dofs.iter().map(move |d| (i, d)))
+            });
         let mut motors = Vec::new();
         let mut targets = Vec::new();
         if settings.motors {
             // The PD motors: an implicit spring and damper in the hinge's own
             // coordinate (see `crate::physics`). See `drive_motors` for the torque bound.
-            for (k, dof) in dofs.enumerate() {
+            for (k, (part, dof)) in dofs.enumerate() {
                 let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
                 let target = target_angle(u, dof.min, dof.max);
                 engine.set_spring(k, dof.gains.stiffness, target);
                 targets.push(target);
                 motors.push(Motor {
+                    part,
+                    axis: dof.axis,
                     min: dof.min,
                     max: dof.max,
                     points: dof.points.clone(),
