@@ -13,7 +13,7 @@
 //! its parent is Rz(theta) Ry(phi) Rz(delta). With phi = 0 the child continues
 //! straight on; with phi = pi/2 it sticks out sideways.
 use crate::genotype::Genotype;
-use crate::mass::{capsule_mass, MotorGains};
+use crate::mass::{capsule_mass, MotorGains, Muscle};
 use crate::ranges::{BODY_DENSITY, LENGTH, MAX_PARTS, RADIUS};
 use glam::{Quat, Vec3};
 use std::collections::VecDeque;
@@ -75,6 +75,22 @@ pub struct Dof {
 }
 
 impl Phenotype {
+    /// Each part's capsule in the first pose.
+    pub fn capsules(&self) -> Vec<crate::physics::contact::Capsule> {
+        self.parts
+            .iter()
+            .map(|p| crate::physics::contact::Capsule::new(p.position, p.rotation, p.length, p.radius))
+            .collect()
+    }
+
+    /// The deepest overlap (m) in the first pose of two parts that are not parent
+    /// and child; 0 if none. A body born overlapping is drawn or bred again (Sims
+    /// discarded such creatures).
+    pub fn overlap(&self) -> f32 {
+        let parents: Vec<Option<usize>> = self.parts.iter().map(|p| p.parent).collect();
+        crate::physics::contact::deepest(&parents, &self.capsules())
+    }
+
     pub fn dofs(&self) -> usize {
         self.parts
             .iter()
@@ -117,6 +133,11 @@ struct Pending {
 
 /// Develops a validated genotype into its body. Never panics on a validated genotype.
 pub fn develop(g: &Genotype) -> Phenotype {
+    develop_with(g, &Muscle::default())
+}
+
+/// As [`develop`], the motors given by `muscle`.
+pub fn develop_with(g: &Genotype, muscle: &Muscle) -> Phenotype {
     let mut parts: Vec<BodyPart> = Vec::with_capacity(MAX_PARTS);
     // Frames of parts with the origin at point 0, for the joining sequence.
     let mut starts: Vec<(Vec3, Quat)> = Vec::with_capacity(MAX_PARTS);
@@ -201,7 +222,8 @@ pub fn develop(g: &Genotype) -> Phenotype {
                     max: d.max,
                     points: d.controller.points.clone(),
                     phase: d.controller.phase,
-                    gains: MotorGains::for_joint(parent_radius, radius, about_joint),
+                    // Set from the joint's effective inertia once the body is grown.
+                    gains: MotorGains::for_joint(&Muscle::default(), parent_radius, radius, about_joint),
                 }
             })
             .collect();
@@ -251,7 +273,32 @@ pub fn develop(g: &Genotype) -> Phenotype {
         cycle_duration: g.cycle_duration,
     };
     ph.body_length = longest_extent(&ph);
+    set_motor_gains(&mut ph, muscle);
     ph
+}
+
+/// Every DOF's motor from the muscle and the joint's effective inertia: how the
+/// free-floating body, at rest in this pose, answers a torque on that joint alone
+/// (`1 / (M^-1)_ii`; see `crate::mass::Muscle`).
+fn set_motor_gains(ph: &mut Phenotype, muscle: &Muscle) {
+    let skeleton = crate::physics::Skeleton::new(ph, crate::world::VIRTUAL_LINK_MASS, true, true);
+    let inverse = crate::physics::hinge_inverse_inertias(&skeleton);
+    let mut h = 0;
+    for i in 0..ph.parts.len() {
+        let Some(parent) = ph.parts[i].parent else {
+            continue;
+        };
+        let (pr, r) = (ph.parts[parent].radius, ph.parts[i].radius);
+        let Some(joint) = ph.parts[i].joint.as_mut() else {
+            continue;
+        };
+        for d in &mut joint.dofs {
+            let m = inverse[h];
+            let inertia = if m > 0.0 && m.is_finite() { 1.0 / m } else { d.gains.inertia };
+            d.gains = MotorGains::for_joint(muscle, pr, r, inertia);
+            h += 1;
+        }
+    }
 }
 
 /// Largest distance between two capsule end points plus both radii.

@@ -12,11 +12,11 @@
 //! that the way it swims straight (measured over `ORIENT_STEPS` with the brain off)
 //! points along the path's first segment, and put at the path's first point.
 use crate::brain::{BrainGene, Network};
-use crate::development::develop;
+use crate::development::{develop, develop_with};
 use crate::drag::DragForm;
 use crate::genotype::Genotype;
 use crate::path::Path;
-use crate::world::{Modulation, Swimmer, WorldSettings};
+use crate::world::{Modulation, PhysicsSettings, Swimmer};
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -64,6 +64,9 @@ pub struct FollowSettings {
     /// The hemisphere torque (equations 6 to 8); missing in JSON: the consistent form.
     #[serde(default)]
     pub drag_form: DragForm,
+    /// The physics; missing in JSON: the converged default.
+    #[serde(default)]
+    pub physics: PhysicsSettings,
 }
 
 /// Where the creature starts: its rotation about its centre of mass and the
@@ -76,19 +79,18 @@ pub struct Placement {
 
 /// Measures the creature's straight-swimming heading and turns it onto the path.
 pub fn placement(g: &Genotype, path: &Path, dt: f32) -> Placement {
-    placement_in(g, path, dt, DragForm::Consistent)
+    placement_in(g, path, dt, DragForm::Consistent, &PhysicsSettings::default())
 }
 
-/// `placement` in water of the given drag form.
-pub fn placement_in(g: &Genotype, path: &Path, dt: f32, drag_form: DragForm) -> Placement {
-    let mut s = Swimmer::new(
-        g,
-        &WorldSettings {
-            dt,
-            drag_form,
-            ..Default::default()
-        },
-    );
+/// `placement` in water of the given drag form, with the given physics.
+pub fn placement_in(
+    g: &Genotype,
+    path: &Path,
+    dt: f32,
+    drag_form: DragForm,
+    physics: &PhysicsSettings,
+) -> Placement {
+    let mut s = Swimmer::new(g, &physics.world(dt, drag_form));
     let start = s.com();
     for _ in 0..ORIENT_STEPS {
         if s.step().is_err() {
@@ -127,6 +129,12 @@ pub struct FollowReport {
     pub heading_failure: bool,
     pub blew_up: bool,
     pub body_length: f32,
+    /// Physics steps per step (their mean, where adaptive).
+    #[serde(default)]
+    pub substeps: f64,
+    /// The deepest overlap of two parts that are not parent and child (m).
+    #[serde(default)]
+    pub max_penetration: f32,
 }
 
 /// Something that watches a run step by step (the page, a trace).
@@ -168,7 +176,12 @@ impl Follower {
 
     /// `new` in water of the given drag form (equations 6 to 8).
     pub fn in_water(g: &Genotype, path: Path, drag_form: DragForm) -> Follower {
-        let place = placement_in(g, &path, 0.05, drag_form);
+        Follower::in_world(g, path, drag_form, &PhysicsSettings::default())
+    }
+
+    /// `new` in water of the given drag form, with the given physics.
+    pub fn in_world(g: &Genotype, path: Path, drag_form: DragForm, physics: &PhysicsSettings) -> Follower {
+        let place = placement_in(g, &path, crate::world::DT, drag_form, physics);
         let body_length = develop(g).body_length;
         let settings = FollowSettings {
             steps: u32::MAX,
@@ -179,6 +192,7 @@ impl Follower {
             stop_at_end: false,
             k: K,
             drag_form,
+            physics: *physics,
         };
         Follower::with(g, g.brain.as_ref(), path, &place, &settings)
     }
@@ -190,18 +204,13 @@ impl Follower {
         place: &Placement,
         settings: &FollowSettings,
     ) -> Follower {
-        let ph = develop(g).placed(Quat::from_array(place.rotation).normalize(), path.points[0]);
+        let world = settings.physics.world(settings.dt, settings.drag_form);
+        let ph = develop_with(g, &world.muscle)
+            .placed(Quat::from_array(place.rotation).normalize(), path.points[0]);
         let body_length = ph.body_length;
         let central = ph.central;
         let dofs = ph.dofs();
-        let swimmer = Swimmer::from_phenotype(
-            ph,
-            &WorldSettings {
-                dt: settings.dt,
-                drag_form: settings.drag_form,
-                ..Default::default()
-            },
-        );
+        let swimmer = Swimmer::from_phenotype(ph, &world);
         let zero;
         let gene = match brain {
             Some(b) => b,
@@ -327,6 +336,8 @@ impl Follower {
             heading_failure: self.heading_failure || group == Group::HeadingFailure,
             blew_up: group == Group::BlewUp,
             body_length: self.body_length,
+            substeps: crate::swim::mean_substeps(&self.swimmer),
+            max_penetration: self.swimmer.max_penetration(),
         }
     }
 
@@ -373,12 +384,14 @@ pub fn report_settings(
     g: &Genotype,
     path: &Path,
     steps: Option<u32>,
+    physics: &PhysicsSettings,
 ) -> Result<(FollowSettings, Placement), crate::error::InputError> {
-    let dt = 0.05;
+    let dt = crate::world::DT;
     if let Some(n) = steps {
         crate::swim::check_steps(n)?;
     }
-    let place = placement(g, path, dt);
+    physics.validate()?;
+    let place = placement_in(g, path, dt, DragForm::Consistent, physics);
     let body_length = develop(g).body_length;
     let auto = if place.straight_speed > 1e-3 {
         (2.0 * path.length() as f64 / place.straight_speed as f64 / dt as f64).ceil() as u64
@@ -396,6 +409,7 @@ pub fn report_settings(
             stop_at_end: true,
             k: K,
             drag_form: DragForm::Consistent,
+            physics: *physics,
         },
         place,
     ))
@@ -504,6 +518,8 @@ pub fn combine(reports: &[FollowReport]) -> FollowReport {
         heading_failure: reports.iter().any(|r| r.heading_failure),
         blew_up: reports.iter().any(|r| r.blew_up),
         body_length: reports[0].body_length,
+        substeps: reports.iter().map(|r| r.substeps).sum::<f64>() / n,
+        max_penetration: reports.iter().map(|r| r.max_penetration).fold(0.0, f32::max),
     }
 }
 

@@ -178,6 +178,13 @@ mod tests {
         Swimmer::new(&random_genotype(seed), &WorldSettings::default())
     }
 
+    fn paper() -> WorldSettings {
+        WorldSettings {
+            integrator: crate::physics::integrator::Integrator::Paper,
+            ..Default::default()
+        }
+    }
+
     #[test]
     fn no_drag_is_reported_before_the_first_step() {
         let s = swimmer(3);
@@ -188,8 +195,30 @@ mod tests {
     }
 
     #[test]
-    fn drag_on_a_pushed_body_is_equations_2_to_9_and_opposes_each_parts_velocity() {
+    fn drag_shown_is_equations_2_to_9_at_the_pose_shown() {
+        // The converged physics: the drag changes within a step; what is shown is
+        // equations 2 to 9 at the state the step ended in.
         let mut s = swimmer(5);
+        s.push(Vec3::new(0.8, -0.3, 0.5), Vec3::new(0.2, -0.4, 0.1));
+        s.step().unwrap();
+        let ph = s.phenotype().clone();
+        for (i, d) in s.part_drags().iter().enumerate() {
+            let (v, w) = s.part_velocity(i);
+            let q = s.part_rotation(i);
+            let p = &ph.parts[i];
+            let c = DragCoefficients::new(p.radius, p.length, WATER_DENSITY, s.settings().drag_form);
+            let (f, t) = c.raw(q.inverse() * v, q.inverse() * w);
+            let (f, t) = (q * f, q * t);
+            assert!((d.force - f).length() <= 1e-4 * f.length().max(1.0), "part {i}: {} vs {f}", d.force);
+            assert!((d.torque - t).length() <= 1e-4 * t.length().max(1.0), "part {i}: {} vs {t}", d.torque);
+            assert!(d.force.dot(v) < 0.0, "part {i}");
+        }
+    }
+
+    #[test]
+    fn drag_on_a_pushed_body_is_equations_2_to_9_and_opposes_each_parts_velocity() {
+        // The paper's step: the drag it applied, bounded, from the velocities it began with.
+        let mut s = Swimmer::new(&random_genotype(5), &paper());
         s.push(Vec3::new(0.8, -0.3, 0.5), Vec3::new(0.2, -0.4, 0.1));
         let ph = s.phenotype().clone();
         let before: Vec<_> = (0..s.body_parts())
@@ -239,7 +268,7 @@ mod tests {
             "edges": []
         }))
         .unwrap();
-        let mut s = Swimmer::new(&g, &WorldSettings::default());
+        let mut s = Swimmer::new(&g, &paper());
         let q = s.part_rotation(0);
         // Across the capsule's axis: the whole side area 2 R L + pi R^2.
         let v = q * Vec3::X;
@@ -294,8 +323,27 @@ mod tests {
     }
 
     #[test]
-    fn the_target_angle_is_equation_1_at_the_time_of_the_last_step() {
+    fn the_target_angle_is_equation_1_now() {
+        // The converged physics follows equation 1 under the step: the target shown
+        // is equation 1 at the time the step ended.
         let mut s = swimmer(11);
+        let ph = s.phenotype().clone();
+        let dofs: Vec<_> = ph.parts.iter().filter_map(|p| p.joint.as_ref()).flat_map(|j| j.dofs.clone()).collect();
+        for n in 1..=37u32 {
+            s.step().unwrap();
+            let t = s.time();
+            for (k, d) in s.dof_states().iter().enumerate() {
+                let dof = &dofs[k];
+                let u = control_signal(&dof.points, ph.cycle_duration, dof.phase, t);
+                assert_eq!(d.target, target_angle(u, dof.min, dof.max), "step {n} dof {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_target_angle_is_equation_1_at_the_time_of_the_last_step() {
+        // The paper's step holds the target over the step.
+        let mut s = Swimmer::new(&random_genotype(11), &paper());
         let ph = s.phenotype().clone();
         let dt = s.settings().dt;
         let dofs: Vec<_> = ph

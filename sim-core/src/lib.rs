@@ -27,3 +27,4 @@ pub mod ranges;
 pub mod rng;
 pub mod swim;
 pub mod world;
+

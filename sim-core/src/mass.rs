@@ -18,41 +18,92 @@ pub fn capsule_mass(r: f32, l: f32, density: f32) -> (f32, Vec3) {
     (mc + 2.0 * mh, Vec3::new(ix, ix, iz))
 }
 
-/// Muscle stress (N/m^2) behind the motor strength: about that of vertebrate muscle.
-pub const MUSCLE_STRESS: f32 = 2.0e5;
-/// Error (rad) at which a PD motor reaches its maximum torque.
+/// Error (rad) at which a PD motor reaches its maximum torque, if its muscle is
+/// strong enough to be that stiff.
 pub const SATURATION_ANGLE: f32 = 0.5;
 
-/// The PD motor of one DOF. The paper gives no strength; as Sims scaled strength
-/// with the cross-section of the parts joined, the maximum torque here is
-/// `MUSCLE_STRESS * pi r^2 * r`, r the larger radius of parent and child (a muscle
-/// of that cross-section pulling at that lever). The stiffness reaches it at an error
-/// of `SATURATION_ANGLE`; the damping is critical for the child part alone turning
-/// about the joint. The motor is solved implicitly by rapier (a velocity constraint
-/// with a force bound), so with a fixed target it can only remove energy.
+/// The muscles behind the PD motors. The paper gives no strength. As Sims scaled an
+/// effector's strength with the cross-section of the parts it joins, a joint's
+/// muscle has the cross-section of the thinner of its two parts, `pi r^2`, pulls with
+/// the peak isometric stress `stress` of vertebrate skeletal muscle, about 0.3 MPa
+/// (it varies little between vertebrates: see R. McN. Alexander, "Principles of
+/// Animal Locomotion", 2003, and S. Medler, "Comparative trends in shortening
+/// velocity and force production in skeletal muscles", Am. J. Physiol. 283, 2002),
+/// and acts at the lever `r`: `max_torque = stress pi r^3`.
+///
+/// A muscle also takes time to act: the PD servo is no quicker than the time
+/// constant `time_constant` (T, fish fast muscle twitches in tens of
+/// milliseconds). On a joint whose effective inertia is I (how the free-floating
+/// body answers a torque on that joint alone, at rest in its first pose) the
+/// stiffness is at most `I / T^2`, so no motor is a spring of more than `1 / T`
+/// rad/s, whatever parts it joins. The damping is critical for that inertia. So
+/// the physics resolves every motor: the error-controlled steps are a fraction of T.
+/// (Before, strength scaled with the larger radius and stiffness with strength
+/// alone: a thin limb on a thick body got a motor of 741 rad/s, and the evolved
+/// gaits were the coarse step's, not the water's; docs/model.md.)
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Muscle {
+    /// Peak stress (Pa).
+    pub stress: f32,
+    /// The servo's time constant (s).
+    pub time_constant: f32,
+}
+
+/// Peak isometric stress of vertebrate skeletal muscle (Pa).
+pub const MUSCLE_STRESS: f32 = 3.0e5;
+/// The muscle's time constant (s).
+pub const MUSCLE_TIME: f32 = 0.04;
+/// The ranges a setting may take (Pa; s).
+pub const MUSCLE_STRESS_RANGE: (f32, f32) = (1.0e4, 1.0e7);
+pub const MUSCLE_TIME_RANGE: (f32, f32) = (0.005, 0.5);
+
+impl Default for Muscle {
+    fn default() -> Self {
+        Muscle {
+            stress: MUSCLE_STRESS,
+            time_constant: MUSCLE_TIME,
+        }
+    }
+}
+
+impl Muscle {
+    pub fn validate(&self) -> Result<(), crate::error::InputError> {
+        crate::error::check_range("muscle.stress", self.stress, MUSCLE_STRESS_RANGE)?;
+        crate::error::check_range("muscle.time_constant", self.time_constant, MUSCLE_TIME_RANGE)
+    }
+
+    /// A joint limit's spring and damper: twice as quick as the muscle, critically
+    /// damped, for a joint of effective inertia `inertia`.
+    pub fn limit_gains(&self, inertia: f32) -> (f32, f32) {
+        let t = 0.5 * self.time_constant;
+        (inertia / (t * t), 2.0 * inertia / t)
+    }
+}
+
+/// The PD motor of one DOF (see [`Muscle`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotorGains {
     pub max_torque: f32,
     pub stiffness: f32,
     pub damping: f32,
+    /// The joint's effective inertia the gains were made for (kg m^2).
+    pub inertia: f32,
 }
 
 impl MotorGains {
-    /// `child_inertia_about_joint`: the child's moment of inertia about this DOF's
-    /// axis through the joint.
-    pub fn for_joint(
-        parent_radius: f32,
-        child_radius: f32,
-        child_inertia_about_joint: f32,
-    ) -> Self {
-        let r = parent_radius.max(child_radius);
-        let max_torque = MUSCLE_STRESS * PI * r * r * r;
-        let stiffness = max_torque / SATURATION_ANGLE;
-        let damping = 2.0 * (stiffness * child_inertia_about_joint).sqrt();
+    /// `inertia`: the joint's effective inertia about this DOF's axis.
+    pub fn for_joint(muscle: &Muscle, parent_radius: f32, child_radius: f32, inertia: f32) -> Self {
+        let r = parent_radius.min(child_radius);
+        let max_torque = muscle.stress * PI * r * r * r;
+        let t = muscle.time_constant;
+        let stiffness = (max_torque / SATURATION_ANGLE).min(inertia / (t * t));
+        let damping = 2.0 * (stiffness * inertia).sqrt();
         MotorGains {
             max_torque,
             stiffness,
             damping,
+            inertia,
         }
     }
 }
@@ -88,10 +139,22 @@ mod tests {
     }
 
     #[test]
-    fn strength_grows_with_the_cross_section() {
-        let small = MotorGains::for_joint(0.1, 0.1, 1.0);
-        let big = MotorGains::for_joint(0.1, 0.2, 1.0);
-        assert!((big.max_torque / small.max_torque - 8.0).abs() < 1e-3);
-        assert!(big.damping > small.damping);
+    fn strength_is_the_thinner_parts_cross_section_and_speed_the_muscles() {
+        let m = Muscle::default();
+        let thin = MotorGains::for_joint(&m, 0.4, 0.1, 50.0);
+        let thick = MotorGains::for_joint(&m, 0.2, 0.2, 50.0);
+        // The thinner part decides: 0.1 against 0.2, a cross-section times a lever.
+        assert!((thick.max_torque / thin.max_torque - 8.0).abs() < 1e-3);
+        assert!((thin.max_torque - 3.0e5 * PI * 1e-3).abs() < 1e-2);
+        // A light joint: the time constant bounds the stiffness, to 1 / T rad/s.
+        let light = MotorGains::for_joint(&m, 0.4, 0.4, 0.5);
+        let omega = (light.stiffness / light.inertia).sqrt();
+        assert!((omega - 1.0 / MUSCLE_TIME).abs() < 1e-2, "{omega}");
+        // Critically damped for its inertia.
+        assert!((light.damping - 2.0 * (light.stiffness * 0.5f32).sqrt()).abs() < 1e-3);
+        // A heavy one: the strength does (its torque saturates at 0.5 rad).
+        let heavy = MotorGains::for_joint(&m, 0.1, 0.1, 500.0);
+        assert!((heavy.stiffness * SATURATION_ANGLE - heavy.max_torque).abs() < 1e-2);
+        assert!((heavy.stiffness / heavy.inertia).sqrt() < 1.0 / MUSCLE_TIME);
     }
 }

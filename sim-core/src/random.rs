@@ -85,16 +85,39 @@ pub fn random_genotype_with(rng: &mut Rng) -> Genotype {
     random_genotype_within(rng, &GenerationRanges::default())
 }
 
+/// Draws of a random body before the least overlapping one is taken.
+pub const MAX_DRAWS: usize = 10_000;
+
 /// A random valid genotype within `r` (validated ranges): its genes drawn from
-/// them, its developed body of `r.body_parts` parts (drawn again until it is).
+/// them, its developed body of `r.body_parts` parts with no two parts that are not
+/// parent and child overlapping (drawn again until it is, as Sims discarded
+/// interpenetrating creatures). Ranges that make such a body too rare (after
+/// `MAX_DRAWS` draws) give the least overlapping one drawn.
 pub fn random_genotype_within(rng: &mut Rng, r: &GenerationRanges) -> Genotype {
-    loop {
+    let mut best: Option<(f32, Genotype)> = None;
+    for _ in 0..MAX_DRAWS {
         let g = attempt(rng, r);
-        let parts = develop(&g).parts.len();
-        if r.parts_ok(parts) {
-            debug_assert!(g.validate().is_ok());
+        let ph = develop(&g);
+        if !r.parts_ok(ph.parts.len()) {
+            continue;
+        }
+        debug_assert!(g.validate().is_ok());
+        let overlap = ph.overlap();
+        if overlap == 0.0 {
             return g;
         }
+        if best.as_ref().is_none_or(|(o, _)| overlap < *o) {
+            best = Some((overlap, g));
+        }
+    }
+    match best {
+        Some((_, g)) => g,
+        None => loop {
+            let g = attempt(rng, r);
+            if r.parts_ok(develop(&g).parts.len()) {
+                return g;
+            }
+        },
     }
 }
 

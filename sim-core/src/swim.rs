@@ -17,6 +17,14 @@ pub struct SwimSettings {
     pub world: WorldSettings,
 }
 
+/// Physics steps per step so far: their mean where the integrator chose them.
+pub fn mean_substeps(s: &Swimmer) -> f64 {
+    match s.steps_done() {
+        0 => 0.0,
+        n => s.physics_steps() as f64 / n as f64,
+    }
+}
+
 impl SwimSettings {
     pub fn new(steps: u32, dt: f32) -> Result<Self, InputError> {
         check_steps(steps)?;
@@ -63,9 +71,17 @@ pub struct SwimReport {
     pub blow_up_reason: Option<String>,
     /// Steps simulated (fewer than asked if it blew up).
     pub steps: u32,
+    /// Physics steps per step (their mean, where adaptive).
+    pub substeps: f64,
+    /// How the body was integrated: "adaptive", "fixed", or "paper".
+    pub integrator: &'static str,
+    /// The deepest overlap over the run of two parts that are not parent and child (m).
+    pub max_penetration: f32,
     pub dt: f32,
     pub time: f64,
     pub drag: DragForm,
+    /// Equation 10's heading window (s; 0 as printed).
+    pub heading_window: f32,
     pub solver_iterations: usize,
     pub central_body: usize,
     pub final_com: [f32; 3],
@@ -117,11 +133,57 @@ pub fn report(s: &Swimmer) -> SwimReport {
         blew_up: s.blew_up(),
         blow_up_reason: s.blow_up().map(|b| b.reason.clone()),
         steps: s.steps_done(),
+        substeps: mean_substeps(s),
+        integrator: s.settings().integrator.name(),
+        max_penetration: s.max_penetration(),
         dt: s.settings().dt,
         time,
         drag: s.settings().drag_form,
+        heading_window: s.settings().heading.window,
         solver_iterations: s.settings().solver_iterations,
         central_body: ph.central,
         final_com: com.to_array(),
     }
+}
+
+/// The first line of `swim --poses` (the contract's JSONL): each part's parent
+/// index (-1 for the root) and radius, in part order.
+pub fn poses_header(s: &Swimmer) -> String {
+    let ph = s.phenotype();
+    let parents: Vec<i64> = ph
+        .parts
+        .iter()
+        .map(|p| p.parent.map_or(-1, |i| i as i64))
+        .collect();
+    let radii: Vec<f32> = ph.parts.iter().map(|p| p.radius).collect();
+    format!(
+        "{{\"parents\":{},\"radii\":{}}}",
+        serde_json::to_string(&parents).expect("serialises"),
+        serde_json::to_string(&radii).expect("serialises")
+    )
+}
+
+/// One line of `swim --poses`: after step `n`, each part's two hemisphere centres.
+pub fn poses_line(s: &Swimmer) -> String {
+    let ends: Vec<[f32; 6]> = s
+        .capsules()
+        .iter()
+        .map(|c| [c.p.x, c.p.y, c.p.z, c.q.x, c.q.y, c.q.z])
+        .collect();
+    format!(
+        "{{\"step\":{},\"ends\":{}}}",
+        s.steps_done(),
+        serde_json::to_string(&ends).expect("floats serialise")
+    )
+}
+
+/// The line of step 0 (the start), from a fresh world of the same creature.
+pub fn poses_start_line(g: &Genotype, world: &WorldSettings) -> String {
+    poses_line(&Swimmer::new(g, world))
+}
+
+/// The header and the start line, for a run without one good step.
+pub fn poses_start(g: &Genotype, world: &WorldSettings) -> String {
+    let s = Swimmer::new(g, world);
+    format!("{}\n{}\n", poses_header(&s), poses_line(&s))
 }

@@ -6,20 +6,33 @@
 //! chain of k hinges about the child's x, then y, then z axis, through k - 1 virtual
 //! links at the joint centre (as a MuJoCo body with several hinges, or ODE's
 //! universal joint). Each virtual link has `VIRTUAL_LINK_MASS` of the child's mass,
-//! is not drawn and feels no drag; it does count in the centre of mass. Parts of one
-//! creature do not collide (the paper's creatures are alone in open water).
+//! is not drawn and feels no drag or contact; it does count in the centre of mass.
+//! Parts that are not parent and child are solid to each other
+//! ([`crate::physics::contact`]).
 //!
-//! Each step: the controllers (equation 1) set the PD motor targets; drag
-//! (equations 2 to 9, [`crate::drag`]) is computed per capsule in its local frame,
-//! turned to world axes, and applied as a force and a torque; the engine steps with
-//! a fixed `dt`; the centre of mass velocity feeds equation 10; a part faster than
-//! 1000 m/s, or any non-finite value, ends the run as blown up.
+//! A step of `dt` (the paper's 0.05 s) is the unit of everything outside the
+//! physics: the controllers' cycle, the brain's sampling, equation 10's samples,
+//! the poses and files. Under it the body is integrated as `WorldSettings::integrator`
+//! says ([`crate::physics::integrator`]): by default error-controlled
+//! Bogacki-Shampine steps. The controllers' targets (equation 1) are followed under
+//! the step, evaluated at each stage's own time, not held over the step: equation 1
+//! is a function of continuous time, and a target held for 0.05 s would make every
+//! step a jerk. Each evaluation: the PD motors' torques (`crate::mass`, bounded by
+//! the muscle), the joint limits' and contacts' springs, and the drag (equations 2
+//! to 9, [`crate::drag`]) on every capsule, all explicit; then the ABA's
+//! accelerations. After each physics step the world enforces the momentum laws (see
+//! `conserve_momentum`). A part faster than 1000 m/s, or any non-finite value, ends
+//! the run as blown up.
 use crate::controller::{control_signal, target_angle};
-use crate::development::{develop, Phenotype};
+use crate::development::{develop_with, Phenotype};
 use crate::drag::{limited_drag, DragCoefficients, DragForm};
 use crate::error::{check_range, InputError};
-use crate::fitness::StraightFitness;
+use crate::fitness::{Heading, StraightFitness};
 use crate::genotype::Genotype;
+use crate::mass::Muscle;
+use crate::physics::contact::{self, Capsule, Pair};
+use crate::physics::featherstone::{BodyRate, BodyState};
+use crate::physics::integrator::{self, Integrator, Stages, BOGACKI_SHAMPINE};
 use crate::physics::{Engine, EngineKind, Skeleton};
 use crate::ranges::{BLOW_UP_SPEED, WATER_DENSITY};
 use glam::{Quat, Vec3};
@@ -27,11 +40,26 @@ use glam::{Quat, Vec3};
 /// Mass of a virtual link between two hinges of one joint, as a fraction of the child's.
 pub const VIRTUAL_LINK_MASS: f32 = 0.01;
 
+/// The paper's time step (s): the step of controllers, brain, fitness and files.
+pub const DT: f32 = 0.05;
+
+/// The reference the converged default is checked against: this many equal
+/// physics steps under each step (`--substeps 50`).
+pub const REFERENCE_SUBSTEPS: u32 = 50;
+
 /// Settings of the physics: fixed for a whole run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldSettings {
-    /// Fixed time step (s); the paper's is 0.05.
+    /// The step (s); the paper's is 0.05. Physics steps go under it (`integrator`).
     pub dt: f32,
+    /// How the body is integrated over a step.
+    pub integrator: Integrator,
+    /// Physics steps per step for `Integrator::Fixed` and `Integrator::Paper`.
+    pub substeps: u32,
+    /// The adaptive steps' tolerance (`integrator::TOLERANCE`).
+    pub tolerance: f32,
+    /// The muscles behind the PD motors (`crate::mass`).
+    pub muscle: Muscle,
     /// Which engine steps the articulated body (see `crate::physics`).
     pub engine: EngineKind,
     /// rapier's solver iterations (the rapier engine only). In rapier each one is a substep of `dt`, so the
@@ -40,12 +68,16 @@ pub struct WorldSettings {
     /// and drag are implicit or step-limited, so it stays stable at dt 0.05.
     pub solver_iterations: usize,
     pub drag_form: DragForm,
+    /// Equation 10's heading u(t - 1) (see `crate::fitness`).
+    pub heading: Heading,
     /// Water on or off (off: a creature in vacuum, for tests of momentum).
     pub water: bool,
     /// Motors on or off (off: limp joints).
     pub motors: bool,
     /// Joint limits (the motors keep targets within them anyway).
     pub joint_limits: bool,
+    /// Parts that are not parent and child push each other apart.
+    pub contacts: bool,
     /// Enforce the momentum laws after each step (see `conserve_momentum`). Off only
     /// to measure what an engine does on its own.
     pub conserve_momentum: bool,
@@ -57,13 +89,19 @@ pub struct WorldSettings {
 impl Default for WorldSettings {
     fn default() -> Self {
         WorldSettings {
-            dt: 0.05,
+            dt: DT,
+            integrator: Integrator::Adaptive,
+            substeps: 1,
+            tolerance: integrator::TOLERANCE,
+            muscle: Muscle::default(),
             engine: EngineKind::Featherstone,
             solver_iterations: 1,
             drag_form: DragForm::Consistent,
+            heading: Heading::default(),
             water: true,
             motors: true,
             joint_limits: true,
+            contacts: true,
             conserve_momentum: true,
             virtual_link_mass: VIRTUAL_LINK_MASS,
         }
@@ -79,11 +117,104 @@ impl WorldSettings {
             ..Default::default()
         })
     }
+
+    /// `substeps` equal physics steps a step (`--substeps K`): Bogacki-Shampine steps,
+    /// or the paper's Euler steps if that is the integrator.
+    pub fn with_substeps(mut self, substeps: u32) -> Self {
+        self.substeps = substeps.max(1);
+        if self.integrator == Integrator::Adaptive {
+            self.integrator = Integrator::Fixed;
+        }
+        self
+    }
+
+    /// Physics steps a step: the fixed count, or `None` where adaptive.
+    pub fn fixed_substeps(&self) -> Option<u32> {
+        match self.integrator {
+            Integrator::Adaptive if self.engine == EngineKind::Featherstone => None,
+            _ => Some(self.substeps.max(1)),
+        }
+    }
+}
+
+/// The physics a run's settings file or flags choose (the part of
+/// [`WorldSettings`] a person sets). Fields missing from JSON take the defaults.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PhysicsSettings {
+    pub integrator: Integrator,
+    /// Physics steps a step, for the fixed and the paper's integrators.
+    pub substeps: u32,
+    /// The adaptive integrator's tolerance.
+    pub tolerance: f32,
+    pub muscle: Muscle,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        PhysicsSettings {
+            integrator: Integrator::Adaptive,
+            substeps: 1,
+            tolerance: integrator::TOLERANCE,
+            muscle: Muscle::default(),
+        }
+    }
+}
+
+impl PhysicsSettings {
+    /// `--substeps K`: K equal Bogacki-Shampine steps (or paper steps, with the paper's).
+    pub fn with_substeps(mut self, k: u32) -> Self {
+        self.substeps = k;
+        if self.integrator == Integrator::Adaptive {
+            self.integrator = Integrator::Fixed;
+        }
+        self
+    }
+
+    pub fn validate(&self) -> Result<(), InputError> {
+        check_substeps(self.substeps)?;
+        check_range("tolerance", self.tolerance, (1e-6, 0.1))?;
+        self.muscle.validate()
+    }
+
+    /// The world these settings make, with the step `dt` and the hemisphere torque `drag_form`.
+    pub fn world(&self, dt: f32, drag_form: DragForm) -> WorldSettings {
+        WorldSettings {
+            dt,
+            integrator: self.integrator,
+            substeps: self.substeps,
+            tolerance: self.tolerance,
+            muscle: self.muscle,
+            drag_form,
+            ..Default::default()
+        }
+    }
+
+    /// A short description for reports: "adaptive", "fixed 50", "paper".
+    pub fn describe(&self) -> String {
+        match self.integrator {
+            Integrator::Adaptive => "adaptive".into(),
+            Integrator::Fixed => format!("fixed {}", self.substeps),
+            Integrator::Paper if self.substeps > 1 => format!("paper {}", self.substeps),
+            Integrator::Paper => "paper".into(),
+        }
+    }
 }
 
 /// The time steps we accept: positive, finite, at most 0.2 s.
 pub fn check_dt(dt: f32) -> Result<(), InputError> {
     check_range("dt", dt, (1e-4, 0.2))
+}
+
+/// The substep counts we accept.
+pub fn check_substeps(k: u32) -> Result<(), InputError> {
+    if !(1..=1000).contains(&k) {
+        return Err(InputError::new(
+            "substeps",
+            format!("{k} is out of range [1, 1000]"),
+        ));
+    }
+    Ok(())
 }
 
 /// The brain's hold on the controllers for one cycle (see `crate::brain`): per DOF
@@ -119,8 +250,33 @@ pub(crate) struct Motor {
     points: Vec<f32>,
     phase: f32,
     stiffness: f32,
+    damping: f32,
     /// Largest spring extension: `max_torque / stiffness`.
     reach: f32,
+}
+
+/// A hinge's joint limit as a spring (the explicit integrators): stiffness and
+/// damping from the joint's effective inertia (`crate::mass::Muscle::limit_gains`).
+#[derive(Clone, Copy)]
+struct Stop {
+    min: f32,
+    max: f32,
+    stiffness: f32,
+    damping: f32,
+}
+
+/// Over how much (rad) past a limit the stop's damper grows to full, so that its
+/// torque is continuous as the limit is reached.
+const STOP_RAMP: f32 = 0.01;
+
+/// What the explicit integrators need, allocated once.
+struct Work {
+    stages: Stages,
+    /// Per physics step: the stages' drag force and torque about the centre of mass.
+    forces: Vec<(Vec3, Vec3)>,
+    /// Per part: external force and torque of the evaluation under way.
+    external: Vec<(Vec3, Vec3)>,
+    capsules: Vec<Capsule>,
 }
 
 /// One creature swimming in its own world, stepped with a fixed time step.
@@ -134,6 +290,13 @@ pub struct Swimmer {
     masses: Vec<(f32, Vec3)>,
     /// Motor k drives hinge k of the skeleton (none when the motors are off).
     pub(crate) motors: Vec<Motor>,
+    /// Per hinge, its limit (if any); per link, its hinge, and its articulated
+    /// inertia in the first pose.
+    hinge_of_link: Vec<Option<usize>>,
+    first_inertia: Vec<f32>,
+    stops: Vec<Option<Stop>>,
+    /// The pairs of parts that may touch (none when contacts are off).
+    pairs: Vec<Pair>,
     /// Per motor, the target angle (equation 1 mapped onto its limits) it aimed
     /// for in the last step; read by `crate::inspect`.
     pub(crate) targets: Vec<f32>,
@@ -153,12 +316,20 @@ pub struct Swimmer {
     pub(crate) modulation: Option<Modulation>,
     cycle_phase: f32,
     cycle_start: bool,
+    /// The adaptive integrator's next step size (s).
+    h_next: f32,
+    /// Physics steps taken so far (accepted ones).
+    physics_steps: u64,
+    /// The deepest overlap of two parts that may touch, over the run so far (m).
+    max_penetration: f32,
+    work: Option<Work>,
 }
 
 impl Swimmer {
-    /// Develops `genotype` and builds its world. The genotype must be validated.
+    /// Develops `genotype` (with the settings' muscles) and builds its world. The
+    /// genotype must be validated.
     pub fn new(genotype: &Genotype, settings: &WorldSettings) -> Swimmer {
-        Swimmer::from_phenotype(develop(genotype), settings)
+        Swimmer::from_phenotype(develop_with(genotype, &settings.muscle), settings)
     }
 
     pub fn from_phenotype(phenotype: Phenotype, settings: &WorldSettings) -> Swimmer {
@@ -168,12 +339,8 @@ impl Swimmer {
             settings.joint_limits,
             settings.motors,
         );
-        let mut engine = Engine::new(
-            settings.engine,
-            &skeleton,
-            settings.dt,
-            settings.solver_iterations,
-        );
+        let h = settings.dt / settings.fixed_substeps().unwrap_or(1) as f32;
+        let mut engine = Engine::new(settings.engine, &skeleton, h, settings.solver_iterations);
         let drag = phenotype
             .parts
             .iter()
@@ -185,7 +352,7 @@ impl Swimmer {
             .map(|b| (b.mass, b.inertia))
             .collect();
         // Every DOF with its part, in the skeleton's hinge order.
-        let dofs = phenotype
+        let dofs: Vec<_> = phenotype
             .parts
             .iter()
             .enumerate()
@@ -194,13 +361,15 @@ impl Swimmer {
                 p.joint
                     .iter()
                     .flat_map(move |j| j.dofs.iter().map(move |d| (i, d)))
-            });
+            })
+            .collect();
         let mut motors = Vec::new();
         let mut targets = Vec::new();
         if settings.motors {
-            // The PD motors: an implicit spring and damper in the hinge's own
-            // coordinate (see `crate::physics`). See `drive_motors` for the torque bound.
-            for (k, (part, dof)) in dofs.enumerate() {
+            // The PD motors: explicit torques in the explicit integrators, an implicit
+            // spring and damper in the hinge's own coordinate in the paper's (see
+            // `crate::physics`). See `set_springs` for the torque bound.
+            for (k, &(part, dof)) in dofs.iter().enumerate() {
                 let u = control_signal(&dof.points, phenotype.cycle_duration, dof.phase, 0.0);
                 let target = target_angle(u, dof.min, dof.max);
                 engine.set_spring(k, dof.gains.stiffness, target);
@@ -213,15 +382,68 @@ impl Swimmer {
                     points: dof.points.clone(),
                     phase: dof.phase,
                     stiffness: dof.gains.stiffness,
+                    damping: dof.gains.damping,
                     reach: dof.gains.max_torque / dof.gains.stiffness,
                 });
             }
         }
+        let stops = dofs
+            .iter()
+            .map(|&(_, dof)| {
+                settings.joint_limits.then(|| {
+                    let (stiffness, damping) = settings.muscle.limit_gains(dof.gains.inertia);
+                    Stop {
+                        min: dof.min,
+                        max: dof.max,
+                        stiffness,
+                        damping,
+                    }
+                })
+            })
+            .collect();
+        let hinge_links: Vec<usize> = match &engine {
+            Engine::Featherstone(f) => (0..dofs.len()).map(|h| f.hinge_link(h)).collect(),
+            #[cfg(feature = "rapier")]
+            Engine::Rapier(_) => Vec::new(),
+        };
+        let (hinge_of_link, first_inertia) = match &mut engine {
+            Engine::Featherstone(f) => {
+                let a = f.articulation_mut();
+                let mut of = vec![None; a.len()];
+                for (h, &l) in hinge_links.iter().enumerate() {
+                    of[l] = Some(h);
+                }
+                let mut rate = BodyRate::zero(a.len());
+                a.derivative(&vec![0.0; a.len()], &mut rate);
+                (of, a.hinge_inertias())
+            }
+            #[cfg(feature = "rapier")]
+            Engine::Rapier(_) => (Vec::new(), Vec::new()),
+        };
+        let parents: Vec<Option<usize>> = phenotype.parts.iter().map(|p| p.parent).collect();
+        let part_masses: Vec<f32> = phenotype.parts.iter().map(|p| p.mass).collect();
+        let pairs = if settings.contacts {
+            contact::pairs(&parents, &part_masses, &phenotype.capsules())
+        } else {
+            Vec::new()
+        };
         let n = phenotype.parts.len();
         // Parts, then virtual links, summed apart, as the code that made the shipped
         // creatures did (one sum would round differently and move their figures).
         let total_mass = masses[..n].iter().map(|m| m.0).sum::<f32>()
             + masses[n..].iter().map(|m| m.0).sum::<f32>();
+        let work = match &engine {
+            Engine::Featherstone(f) if settings.integrator != Integrator::Paper => {
+                let like = f.articulation().snapshot();
+                Some(Work {
+                    stages: Stages::new(&like, BOGACKI_SHAMPINE.c.len()),
+                    forces: vec![(Vec3::ZERO, Vec3::ZERO); BOGACKI_SHAMPINE.c.len()],
+                    external: vec![(Vec3::ZERO, Vec3::ZERO); n],
+                    capsules: Vec::with_capacity(n),
+                })
+            }
+            _ => None,
+        };
         let mut s = Swimmer {
             settings: settings.clone(),
             phenotype,
@@ -229,6 +451,10 @@ impl Swimmer {
             drag,
             masses,
             motors,
+            hinge_of_link,
+            first_inertia,
+            stops,
+            pairs,
             targets,
             drags: vec![(Vec3::ZERO, Vec3::ZERO); n],
             laws: None,
@@ -241,9 +467,19 @@ impl Swimmer {
             modulation: None,
             cycle_phase: 0.0,
             cycle_start: true,
+            h_next: settings.dt * 0.25,
+            physics_steps: 0,
+            max_penetration: 0.0,
+            work,
         };
         s.com = s.measure_com().0;
-        s.fitness = StraightFitness::new(s.com);
+        s.max_penetration = s.penetration();
+        s.fitness = StraightFitness::with_heading(
+            s.com,
+            s.settings.heading,
+            s.settings.dt,
+            s.phenotype.cycle_duration,
+        );
         s
     }
 
@@ -275,14 +511,43 @@ impl Swimmer {
         &self.phenotype
     }
 
-    /// Sets every motor's target from equation 1 at time `t`.
-    ///
-    /// A PD motor's torque is `k (target - q) - c q'`, at most `max_torque`: the spring's
-    /// rest position is the target, moved towards the current angle q until
-    /// `k |rest - q| <= max_torque`.
-    fn drive_motors(&mut self, t: f32) {
+    /// Physics steps taken so far.
+    pub fn physics_steps(&self) -> u64 {
+        self.physics_steps
+    }
+
+    /// The deepest overlap (m) of two parts that are not parent and child so far.
+    pub fn max_penetration(&self) -> f32 {
+        self.max_penetration
+    }
+
+    /// Each part's capsule now.
+    pub fn capsules(&self) -> Vec<Capsule> {
+        self.phenotype
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let st = self.engine.state(i);
+                Capsule::new(st.position, st.rotation, p.length, p.radius)
+            })
+            .collect()
+    }
+
+    /// The deepest overlap now of two parts that may touch (not parent and child,
+    /// and not near kin born overlapping: `contact::pairs`).
+    pub fn penetration(&self) -> f32 {
+        let c = self.capsules();
+        self.pairs
+            .iter()
+            .filter_map(|p| contact::overlap(&c[p.a], &c[p.b]).map(|o| o.0))
+            .fold(0.0, f32::max)
+    }
+
+    /// Sets every motor's target from equation 1 at time `t` (stage 1) or at the
+    /// cycle's phase `phase` (stage 2, with a brain).
+    fn drive_motors(&mut self, t: f32, phase: f32) {
         let d = self.phenotype.cycle_duration;
-        let phase = self.cycle_phase;
         for (k, m) in self.motors.iter().enumerate() {
             let u = match &self.modulation {
                 // Stage 2: the cycle's phase, warped and scaled by the brain.
@@ -290,19 +555,27 @@ impl Swimmer {
                 // Stage 1: equation 1 at time t.
                 None => control_signal(&m.points, d, m.phase, t),
             };
-            let target = target_angle(u, m.min, m.max);
-            self.targets[k] = target;
+            self.targets[k] = target_angle(u, m.min, m.max);
+        }
+    }
+
+    /// The paper's integrator: points every motor's implicit spring at its target,
+    /// within the torque bound, from the hinge angles now. A PD motor's torque is
+    /// `k (target - q) - c q'`, at most `max_torque`: the spring's rest position is the
+    /// target, moved towards the current angle q until `k |rest - q| <= max_torque`.
+    fn set_springs(&mut self) {
+        for (k, m) in self.motors.iter().enumerate() {
+            let target = self.targets[k];
             let q = self.engine.hinge_angle(k);
             let rest = q + (target - q).clamp(-m.reach, m.reach);
             self.engine.set_spring(k, m.stiffness, rest);
         }
     }
 
-    /// Applies equations 2 to 9 to every capsule, never reversing a velocity.
-    /// Returns the sum of the forces and the sum of the torques about the centre of
-    /// mass (world axes).
-    fn apply_drag(&mut self) -> (Vec3, Vec3) {
-        let dt = self.settings.dt;
+    /// The paper's integrator: applies equations 2 to 9 to every capsule, never
+    /// reversing a velocity (`limited_drag`). Returns the sum of the forces and the
+    /// sum of the torques about the centre of mass (world axes).
+    fn apply_limited_drag(&mut self, dt: f32) -> (Vec3, Vec3) {
         let com = self.com;
         let mut total = Vec3::ZERO;
         let mut moment = Vec3::ZERO;
@@ -348,26 +621,44 @@ impl Swimmer {
         (l, inertia)
     }
 
-    /// Newton's and Euler's laws for the whole body, enforced:
-    /// `M dv_com = F dt` and `dL = T dt` (L the angular momentum about the centre of
-    /// mass, F and T the drag's total force and torque).
+    /// Newton's and Euler's laws for the whole body, enforced after a physics step
+    /// of `dt`: the centre of mass reaches `want_x` with the velocity
+    /// `v + F dt / M`, and the angular momentum about it becomes `L + T dt` (F and T
+    /// the drag's total force and torque over the step, as the integrator weighed
+    /// them).
     ///
-    /// Both engines integrate the body in reduced coordinates, which keeps neither
-    /// momentum beyond first order in dt: measured with rapier in vacuum, a flapping
-    /// 5-part chain drifted 10 m in 25 s and several random creatures spun up until
-    /// they blew up, so a GA would evolve creatures that swim on numerical error.
-    /// After each step the whole body gets the uniform velocity and displacement that
-    /// make the centre of mass move exactly as the external forces say (semi-implicit
-    /// Euler: `v+ = v + F dt / M`, `x+ = x + v+ dt`), and the rigid spin about the
-    /// centre of mass that restores the angular momentum. Joint motion is untouched.
-    fn conserve_momentum(&mut self, before: Momentum, force: Vec3, torque: Vec3) {
+    /// Both engines integrate the body in reduced coordinates, which keeps momentum
+    /// only to the integrator's order: measured with rapier's first-order step in
+    /// vacuum, a flapping 5-part chain drifted 10 m in 25 s and several random
+    /// creatures spun up until they blew up, so a GA would evolve creatures that swim
+    /// on numerical error. After each step the whole body gets the uniform velocity
+    /// and displacement that make the centre of mass move exactly as the external
+    /// forces say, and the rigid spin about the centre of mass that restores the
+    /// angular momentum. Joint motion is untouched.
+    fn conserve_momentum(
+        &mut self,
+        before: Momentum,
+        force: Vec3,
+        torque: Vec3,
+        dt: f32,
+        want_x: Vec3,
+    ) {
+        let want = Momentum {
+            com: want_x,
+            velocity: before.velocity + force * (dt / self.total_mass),
+            angular: before.angular + torque * dt,
+        };
+        self.enforce(want);
+    }
+
+    /// Gives the body the centre of mass, its velocity and the angular momentum
+    /// `want` by a uniform displacement and velocity and a rigid spin about the
+    /// centre of mass (see `conserve_momentum`).
+    fn enforce(&mut self, want: Momentum) {
         if !self.settings.conserve_momentum || self.masses.len() < 2 {
             return;
         }
-        let dt = self.settings.dt;
-        let want_v = before.velocity + force * (dt / self.total_mass);
-        let want_x = before.com + want_v * dt;
-        let want_l = before.angular + torque * dt;
+        let (want_x, want_v, want_l) = (want.com, want.velocity, want.angular);
         let (x, v) = self.measure_com();
         let dv = want_v - v;
         let dx = want_x - x;
@@ -378,11 +669,7 @@ impl Swimmer {
             return;
         }
         self.engine.add_rigid_motion(dx, dv, dw, want_x);
-        self.laws = Some(Momentum {
-            com: want_x,
-            velocity: want_v,
-            angular: want_l,
-        });
+        self.laws = Some(want);
     }
 
     /// The centre of mass, its velocity and the angular momentum about it: as the
@@ -400,19 +687,387 @@ impl Swimmer {
         }
     }
 
+    /// One step of the paper's integrator: `substeps` semi-implicit Euler steps,
+    /// the motors' targets taken at the start of each.
+    fn paper_step(&mut self, t: f32) -> Result<(), String> {
+        let k = self.settings.fixed_substeps().unwrap_or(1);
+        let h = self.settings.dt / k as f32;
+        for j in 0..k {
+            self.drive_motors(t + j as f32 * h, self.cycle_phase + j as f32 * h / self.cycle_duration());
+            self.set_springs();
+            let before = self.momentum();
+            let (force, torque) = self.apply_limited_drag(h);
+            if !self.engine.step(h) {
+                return Err("the body's mass matrix cannot be inverted".into());
+            }
+            let want_x = before.com + (before.velocity + force * (h / self.total_mass)) * h;
+            self.conserve_momentum(before, force, torque, h, want_x);
+            self.physics_steps += 1;
+        }
+        let p = self.penetration();
+        self.max_penetration = self.max_penetration.max(p);
+        Ok(())
+    }
+
+    /// The cycle duration the phase advances by: the brain's, or the genome's.
+    fn cycle_duration(&self) -> f32 {
+        self.modulation
+            .as_ref()
+            .map_or(self.phenotype.cycle_duration, |m| m.duration)
+    }
+
+    /// The forces at the engine's present state, for an explicit integrator's stage
+    /// at time `t` (phase `phase` of the brain's cycle): sets the drag and contacts
+    /// on the engine (the hinge torques come in `stage`). Returns the drag's total
+    /// force and its torque about the centre of mass, and the deepest contact.
+    fn stage_forces(&mut self, work: &mut Work, t: f32, phase: f32) -> (Vec3, Vec3, f32) {
+        self.drive_motors(t, phase);
+        let com = self.measure_com().0;
+        let (mut total, mut moment) = (Vec3::ZERO, Vec3::ZERO);
+        for (b, coef) in self.drag.iter().enumerate() {
+            let (f, tq) = if self.settings.water {
+                let st = self.engine.state(b);
+                let q = st.rotation;
+                let inv = q.inverse();
+                let (f, tq) = coef.raw(inv * st.linvel, inv * st.angvel);
+                let (f, tq) = (q * f, q * tq);
+                total += f;
+                moment += tq + (st.position - com).cross(f);
+                (f, tq)
+            } else {
+                (Vec3::ZERO, Vec3::ZERO)
+            };
+            work.external[b] = (f, tq);
+            self.drags[b] = (f, tq);
+        }
+        let mut deepest = 0.0f32;
+        if !self.pairs.is_empty() {
+            work.capsules.clear();
+            for (i, p) in self.phenotype.parts.iter().enumerate() {
+                let st = self.engine.state(i);
+                work.capsules.push(Capsule::new(st.position, st.rotation, p.length, p.radius));
+            }
+            let engine = &self.engine;
+            let velocity_at = |i: usize, x: Vec3| {
+                let st = engine.state(i);
+                st.linvel + st.angvel.cross(x - st.position)
+            };
+            for pair in &self.pairs {
+                let (a, b) = (&work.capsules[pair.a], &work.capsules[pair.b]);
+                if let Some((f, at, depth)) = contact::force(pair, a, b, velocity_at) {
+                    deepest = deepest.max(depth);
+                    let (pa, pb) = (engine.state(pair.a).position, engine.state(pair.b).position);
+                    let ea = &mut work.external[pair.a];
+                    ea.0 += f;
+                    ea.1 += (at - pa).cross(f);
+                    let eb = &mut work.external[pair.b];
+                    eb.0 -= f;
+                    eb.1 -= (at - pb).cross(f);
+                }
+            }
+        }
+        for (b, &(f, tq)) in work.external.iter().enumerate() {
+            self.engine.set_external(b, f, tq);
+        }
+        (total, moment, deepest)
+    }
+
+    /// The state's derivative at `y` and time `t`, into `out`; the stage's drag.
+    fn stage(
+        &mut self,
+        work: &mut Work,
+        y: &BodyState,
+        t: f32,
+        phase: f32,
+        out: &mut BodyRate,
+    ) -> Option<(Vec3, Vec3, f32)> {
+        let Engine::Featherstone(fb) = &mut self.engine else {
+            unreachable!("the explicit integrators step our own engine")
+        };
+        fb.articulation_mut().restore(y);
+        let forces = self.stage_forces(work, t, phase);
+        let Swimmer {
+            engine,
+            motors,
+            stops,
+            targets,
+            hinge_of_link,
+            first_inertia,
+            ..
+        } = self;
+        let Engine::Featherstone(fb) = engine else {
+            unreachable!()
+        };
+        // The motors' and stops' torques, their quickness kept as the inertia they
+        // move changes with the pose (`crate::mass::Muscle`): gains times D / D0.
+        let mut torque = |link: usize, q: f32, qd: f32, d: f32| -> f32 {
+            let Some(h) = hinge_of_link[link] else {
+                return 0.0;
+            };
+            let scale = d / first_inertia[link];
+            let mut tau = 0.0;
+            if let Some(m) = motors.get(h) {
+                let bound = m.stiffness * m.reach;
+                tau += (m.stiffness * scale * (targets[h] - q)).clamp(-bound, bound)
+                    - m.damping * scale * qd;
+            }
+            if let Some(s) = &stops[h] {
+                let over = if q > s.max {
+                    q - s.max
+                } else if q < s.min {
+                    q - s.min
+                } else {
+                    0.0
+                };
+                if over != 0.0 {
+                    let ramp = (over.abs() / STOP_RAMP).min(1.0);
+                    let into = if over > 0.0 { qd.max(0.0) } else { qd.min(0.0) };
+                    tau -= (s.stiffness * over + s.damping * ramp * into) * scale;
+                }
+            }
+            tau
+        };
+        fb.articulation_mut()
+            .derivative_with(&mut torque, out)
+            .then_some(forces)
+    }
+
+    /// One Bogacki-Shampine step of `h` from the engine's state at time `t` (phase
+    /// `phase`): leaves the engine in the new state and returns the error norm (0
+    /// when `tol` is 0), the drag weighed as the step weighed it (force, torque),
+    /// and the step's centre of mass at its end as the momentum laws want it.
+    fn rk_step(
+        &mut self,
+        work: &mut Work,
+        y0: &BodyState,
+        t: f32,
+        phase: f32,
+        h: f32,
+        tol: f32,
+        before: &Momentum,
+        first_known: bool,
+    ) -> Option<(f32, Vec3, Vec3, Vec3)> {
+        let tab = &BOGACKI_SHAMPINE;
+        let dur = self.cycle_duration();
+        let mut k = std::mem::take(&mut work.stages.k);
+        let mut stage = std::mem::replace(&mut work.stages.stage, y0.clone());
+        let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
+        let mut com_v = Vec3::ZERO;
+        let mut ok = true;
+        for i in 0..tab.c.len() {
+            if i == 0 {
+                stage.clone_from(y0);
+            } else {
+                y0.combined(&k[..i], tab.a[i], h, &mut stage);
+            }
+            if !(i == 0 && first_known) {
+                let ki = &mut k[i];
+                match self.stage(work, &stage, t + tab.c[i] * h, phase + tab.c[i] * h / dur, ki) {
+                    Some((f, tq, depth)) => {
+                        work.forces[i] = (f, tq);
+                        self.max_penetration = self.max_penetration.max(depth);
+                    }
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            // The centre of mass velocity at this stage, as the momentum laws have it.
+            let mut v = before.velocity;
+            for (j, &a) in tab.a[i].iter().enumerate() {
+                v += work.forces[j].0 * (h * a / self.total_mass);
+            }
+            com_v += v * tab.b[i];
+            force += work.forces[i].0 * tab.b[i];
+            torque += work.forces[i].1 * tab.b[i];
+        }
+        let result = if ok {
+            let mut next = std::mem::replace(&mut work.stages.next, y0.clone());
+            y0.combined(&k, tab.b, h, &mut next);
+            let err = if tol > 0.0 {
+                let mut emb = std::mem::replace(&mut work.stages.embedded, y0.clone());
+                y0.combined(&k, tab.b_hat, h, &mut emb);
+                let e = integrator::error_norm(&next, &emb, tol);
+                work.stages.embedded = emb;
+                e
+            } else {
+                0.0
+            };
+            let Engine::Featherstone(fb) = &mut self.engine else {
+                unreachable!()
+            };
+            fb.articulation_mut().restore(&next);
+            work.stages.next = next;
+            Some((err, force, torque, before.com + com_v * h))
+        } else {
+            None
+        };
+        work.stages.k = k;
+        work.stages.stage = stage;
+        result
+    }
+
+    /// Equations 2 to 9 at the present state into `drags` (what the overlays show).
+    fn record_drags_now(&mut self) {
+        for (b, coef) in self.drag.iter().enumerate() {
+            self.drags[b] = if self.settings.water {
+                let st = self.engine.state(b);
+                let q = st.rotation;
+                let inv = q.inverse();
+                let (f, tq) = coef.raw(inv * st.linvel, inv * st.angvel);
+                (q * f, q * tq)
+            } else {
+                (Vec3::ZERO, Vec3::ZERO)
+            };
+        }
+    }
+
+    /// The longest physics step in which no two parts that may touch close more than
+    /// their gap plus `contact::STEP_SHARE` of the thinner's radius: an error estimate cannot see a
+    /// contact that has not begun, so without this bound a long step could carry
+    /// one part into another before their spring acts (measured: a fresh champion
+    /// went 0.38 m into itself).
+    fn contact_step(&self) -> f32 {
+        let mut h = f32::INFINITY;
+        if self.pairs.is_empty() {
+            return h;
+        }
+        let speed = |i: usize| {
+            let (st, p) = (self.engine.state(i), &self.phenotype.parts[i]);
+            crate::exact::length(st.linvel)
+                + crate::exact::length(st.angvel) * (0.5 * p.length + p.radius)
+        };
+        let c = self.capsules();
+        for pair in &self.pairs {
+            let (a, b) = (&c[pair.a], &c[pair.b]);
+            let (x, y) = contact::closest_points(a.p, a.q, b.p, b.q);
+            let gap = (crate::exact::length(x - y) - a.radius - b.radius).max(0.0);
+            let closing = speed(pair.a) + speed(pair.b);
+            if closing > 0.0 {
+                let room = gap + contact::STEP_SHARE * a.radius.min(b.radius);
+                h = h.min(room / closing);
+            }
+        }
+        h
+    }
+
+    /// One step of `dt` by Bogacki-Shampine steps: `substeps` equal ones
+    /// (`Integrator::Fixed`), or as many as the error control asks (`Adaptive`).
+    fn explicit_step(&mut self, t0: f32) -> Result<(), String> {
+        let mut work = self.work.take().expect("an explicit integrator has its work space");
+        let result = self.explicit_steps(&mut work, t0);
+        self.work = Some(work);
+        result
+    }
+
+    fn explicit_steps(&mut self, work: &mut Work, t0: f32) -> Result<(), String> {
+        let dt = self.settings.dt;
+        let fixed = self.settings.fixed_substeps();
+        let tol = if fixed.is_some() { 0.0 } else { self.settings.tolerance };
+        let phase0 = self.cycle_phase;
+        let dur = self.cycle_duration();
+        let (mut done, mut tries, mut taken) = (0.0f32, 0u32, 0u32);
+        // The momentum laws run over the whole step, applied at its end: the
+        // physics steps under it leave the state alone, so each one's last stage,
+        // the derivative at its end, is the next one's first (first same as last).
+        let mut laws = self.momentum();
+        let mut first_known = false;
+        let last = BOGACKI_SHAMPINE.c.len() - 1;
+        loop {
+            let h = match fixed {
+                Some(k) => {
+                    if taken == k {
+                        break;
+                    }
+                    dt / k as f32
+                }
+                None => {
+                    let remaining = dt - done;
+                    if remaining <= 1e-6 * dt {
+                        break;
+                    }
+                    integrator::clip_to(remaining, self.h_next.min(self.contact_step()))
+                }
+            };
+            tries += 1;
+            if tries > integrator::MAX_TRIES {
+                return Err(format!(
+                    "the physics needed over {} tries for one step",
+                    integrator::MAX_TRIES
+                ));
+            }
+            let y0 = match &self.engine {
+                Engine::Featherstone(f) => f.articulation().snapshot(),
+                #[cfg(feature = "rapier")]
+                Engine::Rapier(_) => unreachable!(),
+            };
+            let (t, phase) = (t0 + done, phase0 + done / dur);
+            let step = self.rk_step(work, &y0, t, phase, h, tol, &laws, first_known);
+            let accepted = match step {
+                Some((err, force, torque, want_x)) if err <= 1.0 => {
+                    laws = Momentum {
+                        com: want_x,
+                        velocity: laws.velocity + force * (h / self.total_mass),
+                        angular: laws.angular + torque * h,
+                    };
+                    if fixed.is_none() {
+                        self.h_next = integrator::next_size(h, err, BOGACKI_SHAMPINE.order).min(dt);
+                    }
+                    true
+                }
+                Some((err, ..)) => {
+                    self.h_next = integrator::next_size(h, err, BOGACKI_SHAMPINE.order);
+                    false
+                }
+                None => {
+                    self.h_next = 0.25 * h;
+                    false
+                }
+            };
+            if accepted {
+                done += h;
+                taken += 1;
+                self.physics_steps += 1;
+                let (k, rest) = work.stages.k.split_at_mut(last);
+                k[0].clone_from(&rest[0]);
+                work.forces[0] = work.forces[last];
+                first_known = true;
+            } else {
+                if fixed.is_some() {
+                    return Err("the body's mass matrix cannot be inverted".into());
+                }
+                // The first stage, at y0, still holds if it was evaluated.
+                first_known = step.is_some();
+                let Engine::Featherstone(fb) = &mut self.engine else {
+                    unreachable!()
+                };
+                fb.articulation_mut().restore(&y0);
+            }
+        }
+        self.enforce(laws);
+        self.record_drags_now();
+        self.drive_motors(t0 + dt, phase0 + dt / dur);
+        let p = self.penetration();
+        self.max_penetration = self.max_penetration.max(p);
+        Ok(())
+    }
+
     /// One fixed step. Returns the blow-up once the run has blown up.
     pub fn step(&mut self) -> Result<(), BlowUp> {
         if let Some(b) = &self.blew_up {
             return Err(b.clone());
         }
         let t = self.time();
-        self.drive_motors(t);
-        let before = self.momentum();
-        let (force, torque) = self.apply_drag();
-        if !self.engine.step() {
+        let stepped = if self.work.is_some() {
+            self.explicit_step(t)
+        } else {
+            self.paper_step(t)
+        };
+        if let Err(reason) = stepped {
             let b = BlowUp {
                 step: self.steps + 1,
-                reason: "the body's mass matrix cannot be inverted".into(),
+                reason,
             };
             self.blew_up = Some(b.clone());
             return Err(b);
@@ -425,7 +1080,6 @@ impl Swimmer {
                 self.cycle_start = true;
             }
         }
-        self.conserve_momentum(before, force, torque);
         if let Some(reason) = self.check_blow_up() {
             let b = BlowUp {
                 step: self.steps,
@@ -437,7 +1091,7 @@ impl Swimmer {
         let (com, vel) = self.measure_com();
         self.com = com;
         self.com_velocity = vel;
-        self.fitness.record(vel, self.settings.dt);
+        self.fitness.record(vel, com, self.settings.dt);
         Ok(())
     }
 

@@ -8,10 +8,12 @@ use sim_core::physics::EngineKind;
 use sim_core::random::random_genotype;
 use sim_core::world::{Swimmer, WorldSettings};
 
+/// Both engines with the paper's integrator (rapier steps only so).
 fn world(engine: EngineKind, dt: f32) -> WorldSettings {
     WorldSettings {
         engine,
         dt,
+        integrator: sim_core::physics::integrator::Integrator::Paper,
         ..Default::default()
     }
 }

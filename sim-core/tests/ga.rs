@@ -226,6 +226,7 @@ fn interim_cull_reads_like_with_like() {
         steps: 200,
         dt: 0.05,
         drag_form: Default::default(),
+        ..Default::default()
     };
     let full = evaluate(&g, &eval, None);
     assert_eq!(full.outcome, Outcome::Complete);

@@ -312,6 +312,7 @@ fn the_printed_drag_form_swims_differently() {
                 steps: 200,
                 dt: 0.05,
                 drag_form,
+                ..Default::default()
             },
             None,
         )

@@ -27,6 +27,8 @@ fn report(group: Group, fitness: f64) -> FollowReport {
         heading_failure: group == Group::HeadingFailure,
         blew_up: group == Group::BlewUp,
         body_length: 1.0,
+        substeps: 1.0,
+        max_penetration: 0.0,
     }
 }
 
@@ -97,6 +99,7 @@ fn failure_scores_are_p_or_q_plus_the_mean() {
         stop_at_end: false,
         k: sim_core::follow::K,
         drag_form: Default::default(),
+        physics: Default::default(),
     };
     let r = follow(&g, None, &path, &place, &settings, &mut ());
     assert_eq!(r.group, Group::HeadingFailure);
@@ -131,6 +134,7 @@ fn a_creature_makes_progress_along_a_path_straight_ahead() {
         stop_at_end: true,
         k: sim_core::follow::K,
         drag_form: Default::default(),
+        physics: Default::default(),
     };
     let r = follow(&g, None, &path, &place, &settings, &mut ());
     assert!(r.progress > 0.3, "{r:?}");
@@ -320,7 +324,7 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
     let g = creature("s-curve-follower");
     assert!(g.brain.is_some());
     let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, -15.0, 0.0)]).unwrap();
-    let (settings, place) = sim_core::follow::report_settings(&g, &path, None).unwrap();
+    let (settings, place) = sim_core::follow::report_settings(&g, &path, None, &Default::default()).unwrap();
     let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
     assert!(r.progress > 0.9, "{r:?}");
     assert!(r.mean_dmin < r.body_length as f64, "{r:?}");

@@ -5,7 +5,7 @@
 //! only TypeScript module that imports the generated package.
 use sim_core::genotype::Genotype;
 use sim_core::swim::{swim, SwimSettings};
-use sim_core::world::{Swimmer as CoreSwimmer, WorldSettings};
+use sim_core::world::{PhysicsSettings, Swimmer as CoreSwimmer, WorldSettings};
 use wasm_bindgen::prelude::*;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -18,12 +18,40 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-/// Straight swimming with the brain off: the same JSON as `evoswim swim`, bit for bit.
+/// `PhysicsSettings` JSON (missing fields take the defaults), or the defaults.
+fn physics(physics_json: Option<String>) -> Result<PhysicsSettings, JsError> {
+    let p: PhysicsSettings = match physics_json {
+        Some(j) => sim_core::error::parse_json(&j).map_err(err)?,
+        None => PhysicsSettings::default(),
+    };
+    p.validate().map_err(err)?;
+    Ok(p)
+}
+
+/// Straight swimming with the brain off: the same JSON as `evoswim swim`, bit for
+/// bit. `physics_json`: `PhysicsSettings` (undefined: the default, converged physics;
+/// `{"integrator": "fixed", "substeps": 50}` is `--substeps 50`).
 #[wasm_bindgen]
-pub fn swim_json(genome_json: &str, steps: u32, dt: f32) -> Result<String, JsError> {
+pub fn swim_json(
+    genome_json: &str,
+    steps: u32,
+    dt: f32,
+    physics_json: Option<String>,
+) -> Result<String, JsError> {
     let genotype = Genotype::from_json(genome_json).map_err(err)?;
-    let settings = SwimSettings::new(steps, dt).map_err(err)?;
+    let mut settings = SwimSettings::new(steps, dt).map_err(err)?;
+    let heading = settings.world.heading;
+    settings.world = WorldSettings {
+        heading,
+        ..physics(physics_json)?.world(dt, sim_core::drag::DragForm::Consistent)
+    };
     Ok(swim(&genotype, &settings).to_json())
+}
+
+/// The physics settings' defaults, every field.
+#[wasm_bindgen]
+pub fn default_physics_json() -> String {
+    serde_json::to_string(&PhysicsSettings::default()).expect("serialises")
 }
 
 /// A random valid creature within Table 1, as genome JSON (the same as `evoswim random`).
@@ -134,17 +162,23 @@ pub fn evaluate_json(
     dt: f32,
     cull: Option<f64>,
     drag_form: Option<String>,
+    physics_json: Option<String>,
+    heading_window: Option<f32>,
 ) -> Result<String, JsError> {
     let genotype = Genotype::from_json(genome_json).map_err(err)?;
     sim_core::swim::check_steps(steps).map_err(err)?;
     sim_core::world::check_dt(dt).map_err(err)?;
     let drag_form = settings_ui::drag_form(drag_form.as_deref()).map_err(err)?;
+    let heading_window = heading_window.unwrap_or(sim_core::fitness::HEADING_WINDOW);
+    sim_core::fitness::Heading::check(heading_window).map_err(err)?;
     let e = evaluate(
         &genotype,
         &EvalSettings {
             steps,
             dt,
             drag_form,
+            physics: physics(physics_json)?,
+            heading_window,
         },
         cull,
     );
@@ -260,10 +294,13 @@ pub fn follow_json(
     genome_json: &str,
     path_json: &str,
     steps: Option<u32>,
+    physics_json: Option<String>,
 ) -> Result<String, JsError> {
     let g = Genotype::from_json(genome_json).map_err(err)?;
     let path = Path::from_json(path_json).map_err(err)?;
-    let (settings, place) = sim_core::follow::report_settings(&g, &path, steps).map_err(err)?;
+    let physics = physics(physics_json)?;
+    let (settings, place) =
+        sim_core::follow::report_settings(&g, &path, steps, &physics).map_err(err)?;
     let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
     Ok(sim_core::follow::report_json(
         &r, &g, &path, &place, &settings,
@@ -477,12 +514,30 @@ pub fn check_train_settings_json(settings_json: &str) -> Result<String, JsError>
 
 #[wasm_bindgen]
 impl Swimmer {
-    /// As the constructor, in water of drag form `drag_form` (`"consistent"` or `"printed"`).
-    pub fn in_water(genome_json: &str, dt: f32, drag_form: &str) -> Result<Swimmer, JsError> {
+    /// As the constructor, in water of drag form `drag_form` (`"consistent"` or
+    /// `"printed"`), with the physics `physics_json` (`PhysicsSettings`; undefined:
+    /// the default) and equation 10's heading window (s; undefined: the default).
+    pub fn in_water(
+        genome_json: &str,
+        dt: f32,
+        drag_form: &str,
+        physics_json: Option<String>,
+        heading_window: Option<f32>,
+    ) -> Result<Swimmer, JsError> {
         let genotype = Genotype::from_json(genome_json).map_err(err)?;
-        let mut settings = WorldSettings::with_dt(dt).map_err(err)?;
-        settings.drag_form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
+        sim_core::world::check_dt(dt).map_err(err)?;
+        let form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
+        let mut settings = physics(physics_json)?.world(dt, form);
+        if let Some(w) = heading_window {
+            sim_core::fitness::Heading::check(w).map_err(err)?;
+            settings.heading.window = w;
+        }
         Ok(Swimmer(CoreSwimmer::new(&genotype, &settings)))
+    }
+
+    /// Physics steps per step so far (their mean, where adaptive).
+    pub fn substeps(&self) -> f64 {
+        sim_core::swim::mean_substeps(&self.0)
     }
 }
 
@@ -493,12 +548,14 @@ impl Follower {
         genome_json: &str,
         path_json: &str,
         drag_form: &str,
+        physics_json: Option<String>,
     ) -> Result<Follower, JsError> {
         let g = Genotype::from_json(genome_json).map_err(err)?;
         let path = Path::from_json(path_json).map_err(err)?;
         let form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
-        Ok(Follower(sim_core::follow::Follower::in_water(
-            &g, path, form,
+        let physics = physics(physics_json)?;
+        Ok(Follower(sim_core::follow::Follower::in_world(
+            &g, path, form, &physics,
         )))
     }
 }

@@ -38,13 +38,18 @@ export interface SwimResult {
 }
 
 /** Straight swimming with the brain off, as the exact JSON text the native CLI prints. */
-export function swimJson(genome: string, steps: number, dt: number): string {
-  return pkg.swim_json(genome, steps, dt);
+export function swimJson(genome: string, steps: number, dt: number, physics?: string): string {
+  return pkg.swim_json(genome, steps, dt, physics ?? null);
 }
 
 /** Straight swimming, parsed. */
-export function swim(genome: string, steps: number, dt: number): SwimResult {
-  return JSON.parse(swimJson(genome, steps, dt)) as SwimResult;
+export function swim(genome: string, steps: number, dt: number, physics?: string): SwimResult {
+  return JSON.parse(swimJson(genome, steps, dt, physics)) as SwimResult;
+}
+
+/** The physics settings' defaults (`PhysicsSettings`), as JSON text. */
+export function defaultPhysicsJson(): string {
+  return pkg.default_physics_json();
 }
 
 /** A random valid creature (Table 1) as genome JSON; the same seed gives the same creature. */
@@ -142,9 +147,19 @@ abstract class Body<R extends RawBody> extends Owned<R> {
 
 /** One creature stepping in its own world. Owns wasm memory: call `free()` when done. */
 export class Swimmer extends Body<pkg.Swimmer> {
-  /** Throws an Error with a one-line message for a bad genome or dt. `drag`: the hemisphere torque (default 'consistent'). */
-  constructor(genome: string, dt: number, drag?: 'consistent' | 'printed') {
-    super(drag === undefined ? new pkg.Swimmer(genome, dt) : pkg.Swimmer.in_water(genome, dt, drag), 'Swimmer');
+  /**
+   * Throws an Error with a one-line message for a bad genome, dt or physics.
+   * `drag`: the hemisphere torque (default 'consistent'); `physics`:
+   * `PhysicsSettings` JSON text (default: the converged default); `heading`:
+   * equation 10's heading window in seconds (default: the core's).
+   */
+  constructor(genome: string, dt: number, drag?: 'consistent' | 'printed', physics?: string, heading?: number) {
+    super(pkg.Swimmer.in_water(genome, dt, drag ?? 'consistent', physics ?? null, heading ?? null), 'Swimmer');
+  }
+
+  /** Physics steps per step so far (their mean, where adaptive). */
+  substeps(): number {
+    return this.live.substeps();
   }
 
   /** Simulated seconds so far. */
@@ -190,8 +205,8 @@ export interface GenerationStats {
  * back to `Evolution` unchanged, so no float is re-formatted on the way).
  * `cull` is `Evolution.cullThreshold()`. Pure and deterministic.
  */
-export function evaluateJson(genome: string, steps: number, dt: number, cull: number | null | undefined, drag?: 'consistent' | 'printed'): string {
-  return pkg.evaluate_json(genome, steps, dt, cull ?? null, drag ?? null);
+export function evaluateJson(genome: string, steps: number, dt: number, cull: number | null | undefined, drag?: 'consistent' | 'printed', physics?: string, heading?: number): string {
+  return pkg.evaluate_json(genome, steps, dt, cull ?? null, drag ?? null, physics ?? null, heading ?? null);
 }
 
 /** What `Evolution.ask()` hands out: an index in the population and its genome JSON. */
@@ -312,15 +327,15 @@ export function evaluateBrain(context: string, weights: Float32Array): string {
 }
 
 /** `evoswim follow` through the wasm build, as JSON text. */
-export function followJson(genome: string, path: string, steps?: number): string {
-  return pkg.follow_json(genome, path, steps ?? null);
+export function followJson(genome: string, path: string, steps?: number, physics?: string): string {
+  return pkg.follow_json(genome, path, steps ?? null, physics ?? null);
 }
 
 /** A creature (with its brain, if the genome has one) swimming a path. Owns wasm memory: call `free()`. */
 export class Follower extends Body<pkg.Follower> {
   /** Throws an Error with a one-line message for a bad genome or path. */
-  constructor(genome: string, path: string, drag?: 'consistent' | 'printed') {
-    super(drag === undefined ? new pkg.Follower(genome, path) : pkg.Follower.in_water(genome, path, drag), 'Follower');
+  constructor(genome: string, path: string, drag?: 'consistent' | 'printed', physics?: string) {
+    super(pkg.Follower.in_water(genome, path, drag ?? 'consistent', physics ?? null), 'Follower');
   }
 
   /** The current target point (a fresh array of 3). */

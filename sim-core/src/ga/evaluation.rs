@@ -10,7 +10,7 @@
 //! negative fitness lies above it, which would cull better creatures than the least.
 use crate::drag::DragForm;
 use crate::genotype::Genotype;
-use crate::world::{Swimmer, WorldSettings};
+use crate::world::{PhysicsSettings, Swimmer, WorldSettings};
 use serde::{Deserialize, Serialize};
 
 /// How an evaluation ended.
@@ -66,14 +66,37 @@ pub struct EvalSettings {
     /// The hemisphere torque (equations 6 to 8); missing in JSON: the consistent form.
     #[serde(default)]
     pub drag_form: DragForm,
+    /// The physics (missing in JSON: the converged default).
+    #[serde(default)]
+    pub physics: PhysicsSettings,
+    /// Equation 10's heading window (s; `crate::fitness`; 0 as printed).
+    #[serde(default = "default_heading_window")]
+    pub heading_window: f32,
+}
+
+impl Default for EvalSettings {
+    fn default() -> Self {
+        EvalSettings {
+            steps: 500,
+            dt: crate::world::DT,
+            drag_form: DragForm::default(),
+            physics: PhysicsSettings::default(),
+            heading_window: crate::fitness::HEADING_WINDOW,
+        }
+    }
+}
+
+fn default_heading_window() -> f32 {
+    crate::fitness::HEADING_WINDOW
 }
 
 impl EvalSettings {
     pub fn world(&self) -> WorldSettings {
         WorldSettings {
-            dt: self.dt,
-            drag_form: self.drag_form,
-            ..Default::default()
+            heading: crate::fitness::Heading {
+                window: self.heading_window,
+            },
+            ..self.physics.world(self.dt, self.drag_form)
         }
     }
 }

@@ -5,8 +5,9 @@
 //! of parents drawn by roulette wheel: 30% a copy of one of them (the fitter with
 //! probability 0.9), 30% a crossover, 30% a grafting, 10% a new random creature; all
 //! but the random ones are then mutated. A child that develops into fewer than 3
-//! parts (Table 1; `ranges.body_parts` in general) is bred again from its own seed
-//! stream.
+//! parts (Table 1; `ranges.body_parts` in general), or whose parts overlap (Sims
+//! discarded interpenetrating creatures), is bred again the same way from its own
+//! seed stream.
 //!
 //! The four breeding rates are relative weights: each child's way of being made is
 //! drawn with probability rate / (sum of the four), so they need not add up to 1
@@ -23,6 +24,7 @@ use crate::generation::GenerationRanges;
 use crate::genotype::Genotype;
 use crate::random::random_genotype_within;
 use crate::rng::{derive_seed, Rng};
+use crate::world::PhysicsSettings;
 use serde::{Deserialize, Serialize};
 
 /// Everything that defines a run: the same settings give the same run. Fields
@@ -51,6 +53,10 @@ pub struct EvolveSettings {
     pub ranges: GenerationRanges,
     /// The hemisphere torque of equations 6 to 8 the evaluations use.
     pub drag_form: DragForm,
+    /// The physics the evaluations use (`crate::world::PhysicsSettings`).
+    pub physics: PhysicsSettings,
+    /// Equation 10's heading window (s; `crate::fitness`; 0 as printed).
+    pub heading_window: f32,
 }
 
 impl Default for EvolveSettings {
@@ -72,6 +78,8 @@ impl Default for EvolveSettings {
             mutation: MutationRates::default(),
             ranges: GenerationRanges::default(),
             drag_form: DragForm::Consistent,
+            physics: PhysicsSettings::default(),
+            heading_window: crate::fitness::HEADING_WINDOW,
         }
     }
 }
@@ -98,6 +106,8 @@ impl EvolveSettings {
         }
         self.mutation.validate()?;
         self.ranges.validate()?;
+        self.physics.validate()?;
+        crate::fitness::Heading::check(self.heading_window)?;
         Ok(())
     }
 
@@ -106,6 +116,8 @@ impl EvolveSettings {
             steps: self.steps,
             dt: self.dt,
             drag_form: self.drag_form,
+            physics: self.physics,
+            heading_window: self.heading_window,
         }
     }
 
@@ -396,8 +408,11 @@ pub fn breed_child(
     rng: &mut Rng,
 ) -> (Genotype, Origin) {
     let total = s.copy_rate + s.crossover_rate + s.graft_rate + s.random_rate;
+    // The way the child is made is drawn once: a child that comes out unfit (too
+    // few parts, parts overlapping) is bred again the same way, so the schedule's
+    // shares hold among the children kept.
+    let x = rng.unit_f32() * total;
     for _attempt in 0..16 {
-        let x = rng.unit_f32() * total;
         let (mut child, origin) = if x < s.random_rate {
             return (
                 random_with_phase(rng, &s.ranges, s.phase_shift),
@@ -430,8 +445,11 @@ pub fn breed_child(
                 }
             }
         }
-        if child.validate().is_ok() && s.ranges.parts_ok(develop(&child).parts.len()) {
-            return (child, origin);
+        if child.validate().is_ok() {
+            let ph = develop(&child);
+            if s.ranges.parts_ok(ph.parts.len()) && ph.overlap() == 0.0 {
+                return (child, origin);
+            }
         }
     }
     (

@@ -22,6 +22,7 @@ use crate::ga::vector::{crossover_points, mutate_weights};
 use crate::genotype::Genotype;
 use crate::path::Path;
 use crate::rng::{derive_seed, Rng};
+use crate::world::PhysicsSettings;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -56,6 +57,8 @@ pub struct TrainSettings {
     pub k3: f64,
     /// The hemisphere torque of equations 6 to 8 the runs use.
     pub drag_form: DragForm,
+    /// The physics the runs use (`crate::world::PhysicsSettings`).
+    pub physics: PhysicsSettings,
 }
 
 impl Default for TrainSettings {
@@ -82,6 +85,7 @@ impl Default for TrainSettings {
             k2: crate::follow::K2,
             k3: crate::follow::K3,
             drag_form: DragForm::Consistent,
+            physics: PhysicsSettings::default(),
         }
     }
 }
@@ -119,6 +123,7 @@ impl TrainSettings {
                 ));
             }
         }
+        self.physics.validate()?;
         if self.k1 == 0.0 && self.k2 == 0.0 && self.k3 == 0.0 {
             return Err(InputError::new(
                 "k1",
@@ -202,7 +207,7 @@ impl Stage2 {
         let dofs = ph.dofs();
         let hidden = ((inputs(dofs) as f32 * settings.hidden_factor).round() as usize).max(1);
         let len = chromosome_length(dofs, hidden);
-        let placement = placement_in(&creature, path, settings.dt, settings.drag_form);
+        let placement = placement_in(&creature, path, settings.dt, settings.drag_form, &settings.physics);
         let population = (0..settings.population)
             .map(|i| {
                 if i == 0 {
@@ -257,6 +262,7 @@ impl Stage2 {
             stop_at_end: false,
             k: [self.settings.k1, self.settings.k2, self.settings.k3],
             drag_form: self.settings.drag_form,
+            physics: self.settings.physics,
         }
     }
 
@@ -275,6 +281,7 @@ impl Stage2 {
                 p,
                 self.settings.dt,
                 self.settings.drag_form,
+                &self.settings.physics,
             ));
             self.extra_paths
                 .push(p.points.iter().map(|x| x.to_array()).collect());

@@ -61,6 +61,95 @@ pub struct LinkState {
     pub angvel: Vec3,
 }
 
+/// What an integrator advances: the root's state and the hinges' angles and rates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyState {
+    pub root: LinkState,
+    pub q: Vec<f32>,
+    pub qd: Vec<f32>,
+}
+
+/// The time derivative of a [`BodyState`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyRate {
+    /// The root rotation's derivative `w q / 2` (as a 4-vector).
+    pub qrot: glam::Vec4,
+    pub velocity: Vec3,
+    pub angvel: Vec3,
+    /// The root centre's acceleration, and its angular acceleration.
+    pub accel: Vec3,
+    pub alpha: Vec3,
+    pub qd: Vec<f32>,
+    pub qdd: Vec<f32>,
+}
+
+impl BodyRate {
+    pub fn zero(links: usize) -> BodyRate {
+        BodyRate {
+            qrot: glam::Vec4::ZERO,
+            velocity: Vec3::ZERO,
+            angvel: Vec3::ZERO,
+            accel: Vec3::ZERO,
+            alpha: Vec3::ZERO,
+            qd: vec![0.0; links],
+            qdd: vec![0.0; links],
+        }
+    }
+}
+
+impl BodyState {
+    /// `self + h * sum(w_j rate_j)` into `out` (the rotation as a 4-vector, to be
+    /// normalised when restored).
+    pub fn combined(&self, rates: &[BodyRate], weights: &[f32], h: f32, out: &mut BodyState) {
+        let r = &self.root;
+        let mut pos = r.position;
+        let mut rot = glam::Vec4::from(r.rotation);
+        let mut lin = r.linvel;
+        let mut ang = r.angvel;
+        for (k, &w) in rates.iter().zip(weights) {
+            if w == 0.0 {
+                continue;
+            }
+            let hw = h * w;
+            pos += k.velocity * hw;
+            rot += k.qrot * hw;
+            lin += k.accel * hw;
+            ang += k.alpha * hw;
+        }
+        out.root = LinkState { position: pos, rotation: Quat::from_vec4(rot), linvel: lin, angvel: ang };
+        for i in 0..self.q.len() {
+            let (mut q, mut qd) = (self.q[i], self.qd[i]);
+            for (k, &w) in rates.iter().zip(weights) {
+                if w == 0.0 {
+                    continue;
+                }
+                q += k.qd[i] * (h * w);
+                qd += k.qdd[i] * (h * w);
+            }
+            out.q[i] = q;
+            out.qd[i] = qd;
+        }
+    }
+
+    /// `self + h * rate` into `out` (the rotation by its derivative `w q / 2`,
+    /// normalised when the state is restored).
+    pub fn advanced(&self, rate: &BodyRate, h: f32, out: &mut BodyState) {
+        let r = &self.root;
+        let w = rate.angvel;
+        let dq = Quat::from_xyzw(w.x, w.y, w.z, 0.0) * r.rotation;
+        out.root = LinkState {
+            position: r.position + rate.velocity * h,
+            rotation: Quat::from_vec4(glam::Vec4::from(r.rotation) + glam::Vec4::from(dq) * (0.5 * h)),
+            linvel: r.linvel + rate.accel * h,
+            angvel: r.angvel + rate.alpha * h,
+        };
+        for i in 0..self.q.len() {
+            out.q[i] = self.q[i] + rate.qd[i] * h;
+            out.qd[i] = self.qd[i] + rate.qdd[i] * h;
+        }
+    }
+}
+
 /// A hinge's spring for the next step: `k (rest - q)` (its damper is the link's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Spring {
@@ -314,6 +403,111 @@ impl Articulation {
         root.position += root.linvel * dt;
         root.rotation = normalize(from_scaled_axis(root.angvel * dt) * root.rotation);
         self.update_kinematics();
+        true
+    }
+
+    /// The state the integrator advances.
+    pub fn snapshot(&self) -> BodyState {
+        BodyState {
+            root: self.root,
+            q: self.q.clone(),
+            qd: self.qd.clone(),
+        }
+    }
+
+    /// Puts the body in `state` (and its links' poses and velocities with it).
+    pub fn restore(&mut self, state: &BodyState) {
+        self.root = state.root;
+        self.root.rotation = normalize(self.root.rotation);
+        self.q.copy_from_slice(&state.q);
+        self.qd.copy_from_slice(&state.qd);
+        self.update_kinematics();
+    }
+
+    /// Each hinge's articulated inertia D as the last `derivative` found it (index =
+    /// link; the root's 0).
+    pub fn hinge_inertias(&self) -> Vec<f32> {
+        self.scratch.iter().enumerate().map(|(i, s)| if i == 0 { 0.0 } else { s.d }).collect()
+    }
+
+    /// The time derivative of the state now, under the external forces set and
+    /// the hinge torques `torque` (index = link; the root's ignored): forward
+    /// dynamics by the ABA with every force explicit. Writes into `rate`.
+    pub fn derivative(&mut self, torque: &[f32], rate: &mut BodyRate) -> bool {
+        self.derivative_with(&mut |i, _, _, _| torque[i], rate)
+    }
+
+    /// As `derivative`, each hinge's torque asked of `torque(link, q, q', D)` as
+    /// the ABA reaches it, D the hinge's articulated inertia about its axis now
+    /// (the subtree beyond it, its own hinges free, the parent held): what a motor
+    /// whose quickness follows the inertia it moves needs.
+    pub fn derivative_with(
+        &mut self,
+        torque: &mut dyn FnMut(usize, f32, f32, f32) -> f32,
+        rate: &mut BodyRate,
+    ) -> bool {
+        let n = self.links.len();
+        let o = self.root.position;
+        for i in 0..n {
+            let st = self.states[i];
+            let l = &self.links[i];
+            let r = st.position - o;
+            let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
+            let rot = Mat3::from_quat(st.rotation);
+            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
+            let inertia = Inertia::rigid(l.mass, r, ic);
+            let (f, t) = self.external[i];
+            let f_ext = Spatial::new(t + r.cross(f), f);
+            let pa = v.cross_force(inertia.apply(v)) - f_ext;
+            let (s, c) = if i == 0 {
+                (Spatial::ZERO, Spatial::ZERO)
+            } else {
+                let axis = self.hinge_axis[i];
+                let s = Spatial::new(axis, (self.hinge_point[i] - o).cross(axis));
+                (s, v.cross_motion(s.scale(self.qd[i])))
+            };
+            let sc = &mut self.scratch[i];
+            sc.s = s;
+            sc.c = c;
+            sc.ia = inertia;
+            sc.pa = pa;
+        }
+        for i in (1..n).rev() {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let sc = self.scratch[i];
+            let u_vec = sc.ia.apply(sc.s);
+            let d = sc.s.dot(u_vec);
+            let u = torque(i, self.q[i], self.qd[i], d) - sc.s.dot(sc.pa);
+            let ia = sc.ia.minus_outer(u_vec, d);
+            let pa = sc.pa + ia.apply(sc.c) + u_vec.scale(u / d);
+            let sc = &mut self.scratch[i];
+            sc.u_vec = u_vec;
+            sc.d = d;
+            sc.u = u;
+            let p = &mut self.scratch[parent];
+            p.ia.add(&ia);
+            p.pa += pa;
+        }
+        let Some(a0) = self.scratch[0].ia.solve(Spatial::ZERO - self.scratch[0].pa) else {
+            return false;
+        };
+        self.scratch[0].a = a0;
+        for i in 1..n {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let sc = self.scratch[i];
+            let a = self.scratch[parent].a + sc.c;
+            let qdd = (sc.u - sc.u_vec.dot(a)) / sc.d;
+            self.scratch[i].a = a + sc.s.scale(qdd);
+            rate.qdd[i] = qdd;
+        }
+        let root = &self.root;
+        rate.velocity = root.linvel;
+        rate.angvel = root.angvel;
+        rate.accel = a0.lin + root.angvel.cross(root.linvel);
+        rate.alpha = a0.ang;
+        rate.qd.copy_from_slice(&self.qd);
+        let w = root.angvel;
+        rate.qrot = glam::Vec4::from(Quat::from_xyzw(w.x, w.y, w.z, 0.0) * root.rotation) * 0.5;
         true
     }
 

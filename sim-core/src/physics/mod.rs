@@ -11,7 +11,9 @@
 //! Both get the same [`Skeleton`]: the phenotype's parts, then the virtual links
 //! between the hinges of one joint, and one hinge per joint DOF. Bodies are indexed
 //! parts first, then virtual links; hinges in joint order, then DOF order.
+pub mod contact;
 pub mod featherstone;
+pub mod integrator;
 #[cfg(feature = "rapier")]
 pub mod rapier;
 pub mod spatial;
@@ -149,11 +151,10 @@ pub struct FeatherstoneBody {
     /// Link of each skeleton body, and link of each hinge's child.
     link_of_body: Vec<usize>,
     link_of_hinge: Vec<usize>,
-    dt: f32,
 }
 
 impl FeatherstoneBody {
-    pub fn new(skeleton: &Skeleton, dt: f32) -> FeatherstoneBody {
+    pub fn new(skeleton: &Skeleton) -> FeatherstoneBody {
         let root = &skeleton.bodies[0];
         let mut links = vec![LinkSpec {
             parent: None,
@@ -191,9 +192,40 @@ impl FeatherstoneBody {
             articulation: Articulation::new(links, root.position, root.rotation),
             link_of_body,
             link_of_hinge,
-            dt,
         }
     }
+}
+
+impl FeatherstoneBody {
+    pub fn articulation(&self) -> &Articulation {
+        &self.articulation
+    }
+    pub fn articulation_mut(&mut self) -> &mut Articulation {
+        &mut self.articulation
+    }
+    /// The link of hinge `h`.
+    pub fn hinge_link(&self, h: usize) -> usize {
+        self.link_of_hinge[h]
+    }
+}
+
+/// Each hinge's inverse effective inertia `(M^-1)_ii` in the free-floating body at
+/// rest in its initial pose, every other joint free: how fast a unit torque on that
+/// hinge alone turns it.
+pub fn hinge_inverse_inertias(skeleton: &Skeleton) -> Vec<f32> {
+    let mut body = FeatherstoneBody::new(skeleton);
+    let n = body.articulation.len();
+    let mut rate = featherstone::BodyRate::zero(n);
+    let mut torque = vec![0.0; n];
+    (0..skeleton.hinges.len())
+        .map(|h| {
+            let l = body.link_of_hinge[h];
+            torque[l] = 1.0;
+            let ok = body.articulation.derivative(&torque, &mut rate);
+            torque[l] = 0.0;
+            if ok { rate.qdd[l] } else { 0.0 }
+        })
+        .collect()
 }
 
 /// The body in one of the two engines. The featherstone body, stepped every
@@ -208,7 +240,7 @@ pub enum Engine {
 impl Engine {
     pub fn new(kind: EngineKind, skeleton: &Skeleton, dt: f32, solver_iterations: usize) -> Engine {
         match kind {
-            EngineKind::Featherstone => Engine::Featherstone(FeatherstoneBody::new(skeleton, dt)),
+            EngineKind::Featherstone => Engine::Featherstone(FeatherstoneBody::new(skeleton)),
             #[cfg(feature = "rapier")]
             EngineKind::Rapier => Engine::Rapier(Box::new(rapier::RapierBody::new(
                 skeleton,
@@ -270,10 +302,11 @@ impl Engine {
         }
     }
 
-    /// One fixed step. False if the engine could not take it.
-    pub fn step(&mut self) -> bool {
+    /// One semi-implicit Euler step of `h` (the paper's integrator). False if the
+    /// engine could not take it.
+    pub fn step(&mut self, h: f32) -> bool {
         match self {
-            Engine::Featherstone(f) => f.articulation.step(f.dt),
+            Engine::Featherstone(f) => f.articulation.step(h),
             #[cfg(feature = "rapier")]
             Engine::Rapier(r) => {
                 r.step();

@@ -95,6 +95,8 @@ export interface Measured {
   blewUp: boolean;
   /** The water's hemisphere torque the run used (the settings panel's); absent: the default, 'consistent'. */
   drag?: 'consistent' | 'printed';
+  /** `evoswim swim` flags for the physics and water it was measured in (settings panel), '' for the defaults. */
+  flags?: string;
   /** Following: the path's name, how far along (0 to 1) and the mean distance to it. */
   path?: string | null;
   progress?: number;
@@ -136,7 +138,7 @@ export function exportGenome(genomeJson: string, ctx: ExportContext): string {
   }
   const check =
     m.mode === 'swim'
-      ? `evoswim swim --creature FILE --steps ${m.steps} --dt ${m.dt}${m.drag === 'printed' ? ' --printed' : ''}`
+      ? `evoswim swim --creature FILE --steps ${m.steps} --dt ${m.dt}${m.flags ?? (m.drag === 'printed' ? ' --printed' : '')}`
       : `evoswim follow --creature FILE --path ${m.path ?? 'PATH'} --steps ${m.steps}`;
   provenance['page'] = { exported_by: 'evoswim page', exported_at: ctx.when, source: ctx.source, measured, check_with: check };
   g['provenance'] = provenance;

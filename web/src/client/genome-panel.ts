@@ -23,6 +23,8 @@ export interface PanelHost extends ShowHost {
   pathName(): string | null;
   /** The water's hemisphere torque the creature shown swims in (the settings panel's). */
   drag(): 'consistent' | 'printed';
+  /** `evoswim swim` flags for the water the creature swims in ('' for the defaults). */
+  swimFlags(): string;
 }
 
 /** What the page shows and has measured: the numbers of the last `poses`, unrounded. */
@@ -117,6 +119,7 @@ export class GenomePanel {
       const mode = this.#host.mode();
       this.#shown = this.#fresh(m.genome, mode);
       this.#shown.drag = this.#host.drag();
+      this.#shown.flags = this.#host.swimFlags();
       if (mode === 'follow') this.#shown.path = this.#host.pathName();
       this.gallery.shown(m.genome);
       this.#ui.exportButton.disabled = false;

@@ -11,6 +11,15 @@ import type { DragForm } from '../shared/protocol';
 
 export type { DragForm };
 
+/**
+ * How the page integrates the body (sim-core `Integrator`): 'adaptive', the
+ * converged default (error-controlled steps under each 0.05 s), or 'paper', one
+ * first-order step of 0.05 s as the paper's ODE took (kept so a class can see the
+ * difference: the same creature swims differently, because that step is not the
+ * water's).
+ */
+export type PhysicsChoice = 'adaptive' | 'paper';
+
 /** sim-core `GenerationRanges`: each `[min, max]`. */
 export interface Ranges {
   body_parts: [number, number];
@@ -49,6 +58,12 @@ export interface GuiSettings {
   mutation: Mutation;
   ranges: Ranges;
   drag_form: DragForm;
+  physics: PhysicsChoice;
+  /** sim-core `Muscle`: peak stress (Pa) and time constant (s). */
+  muscle_stress: number;
+  muscle_time: number;
+  /** Equation 10's heading window (s; 0: the previous step, as printed). */
+  heading_window: number;
   k1: number;
   k2: number;
   k3: number;
@@ -94,10 +109,43 @@ export const PAPER: Readonly<GuiSettings> = Object.freeze({
     scale: [0.5, 2],
   }) as Ranges,
   drag_form: 'consistent',
+  physics: 'adaptive',
+  muscle_stress: 300000,
+  muscle_time: 0.04,
+  heading_window: 5,
   k1: 0.1,
   k2: 2,
   k3: 1,
 }) as GuiSettings;
+
+/** The panel's bounds of the physics numbers (the core's: sim-core `mass::MUSCLE_*_RANGE`, `fitness::MAX_HEADING_WINDOW`). */
+export const PHYSICS_CAPS = {
+  muscle_stress: { cap: [1e4, 1e7] as [number, number], step: 1e4 },
+  muscle_time: { cap: [0.005, 0.5] as [number, number], step: 0.005 },
+  heading_window: { cap: [0, 60] as [number, number], step: 0.5 },
+} as const;
+export const PHYSICS_KEYS = ['muscle_stress', 'muscle_time', 'heading_window'] as const;
+
+/** sim-core `PhysicsSettings` of these values, as the core reads it. */
+export function physicsSettings(s: Readonly<GuiSettings>) {
+  return { integrator: s.physics, muscle: { stress: s.muscle_stress, time_constant: s.muscle_time } };
+}
+
+/** The flags `evoswim swim` needs to run the creature shown in this water ('' for the defaults). */
+export function swimFlags(s: Readonly<GuiSettings>): string {
+  let f = '';
+  if (s.drag_form === 'printed') f += ' --printed';
+  if (s.physics === 'paper') f += ' --physics paper';
+  if (!sameNumber(s.muscle_stress, PAPER.muscle_stress)) f += ` --muscle-stress ${s.muscle_stress}`;
+  if (!sameNumber(s.muscle_time, PAPER.muscle_time)) f += ` --muscle-time ${s.muscle_time}`;
+  if (!sameNumber(s.heading_window, PAPER.heading_window)) f += ` --heading-window ${s.heading_window}`;
+  return f;
+}
+
+/** The water of the creature shown: the drag form, the physics (`PhysicsSettings` JSON text) and the heading window. */
+export function water(s: Readonly<GuiSettings>): { drag: DragForm; physics: string; heading: number } {
+  return { drag: s.drag_form, physics: JSON.stringify(physicsSettings(s)), heading: s.heading_window };
+}
 
 export const RATE_KEYS = ['elite_fraction', 'copy_rate', 'crossover_rate', 'graft_rate', 'random_rate', 'fitter_probability'] as const;
 export const BREEDING_KEYS = ['copy_rate', 'crossover_rate', 'graft_rate', 'random_rate'] as const;
@@ -145,12 +193,14 @@ export function evolveExtras(s: Readonly<GuiSettings>) {
     mutation: c.mutation as unknown as Record<string, number>,
     ranges: c.ranges as unknown as Record<string, [number, number]>,
     drag_form: c.drag_form,
+    physics: physicsSettings(c),
+    heading_window: c.heading_window,
   };
 }
 
 /** The part of sim-core `TrainSettings` the panel sets. */
 export function trainExtras(s: Readonly<GuiSettings>) {
-  return { k1: s.k1, k2: s.k2, k3: s.k3, drag_form: s.drag_form };
+  return { k1: s.k1, k2: s.k2, k3: s.k3, drag_form: s.drag_form, physics: physicsSettings(s) };
 }
 
 /** The breeding rates as shares of their sum (sim-core normalises them so), or null when they add to 0. */
@@ -172,7 +222,8 @@ export function isPaper(s: Readonly<GuiSettings>): boolean {
 /** The URL query parameters of the values that differ from the paper's (`ranges.radius=0.1,0.2`, `mutation.step=0.2`, `k1=0.5`, `drag_form=printed`). */
 export function queryParams(s: Readonly<GuiSettings>): Record<string, string> {
   const out: Record<string, string> = {};
-  for (const k of [...RATE_KEYS, ...K_KEYS]) if (!sameNumber(s[k], PAPER[k])) out[k] = String(s[k]);
+  for (const k of [...RATE_KEYS, ...K_KEYS, ...PHYSICS_KEYS]) if (!sameNumber(s[k], PAPER[k])) out[k] = String(s[k]);
+  if (s.physics !== PAPER.physics) out.physics = s.physics;
   for (const k of MUTATION_KEYS) if (!sameNumber(s.mutation[k], PAPER.mutation[k])) out[`mutation.${k}`] = String(s.mutation[k]);
   for (const k of RANGE_KEYS) {
     const [lo, hi] = s.ranges[k];
@@ -193,6 +244,12 @@ function parsePair(text: string, name: string): [number, number] {
   const parts = text.split(',');
   if (parts.length !== 2) throw new Error(`${name}: ${JSON.stringify(text)} is not two numbers MIN,MAX`);
   return [parseNumber(parts[0] ?? '', name), parseNumber(parts[1] ?? '', name)];
+}
+
+function parsePhysics(text: string, name: string): PhysicsChoice {
+  const t = text.trim().toLowerCase();
+  if (t === 'adaptive' || t === 'paper') return t;
+  throw new Error(`${name}: ${JSON.stringify(text)} is neither adaptive nor paper`);
 }
 
 function parseDrag(text: string, name: string): DragForm {
@@ -219,7 +276,8 @@ export function settingsFromQuery(search: string, base: Readonly<GuiSettings> = 
       errors.push(`URL ${(e as Error).message}`);
     }
   };
-  for (const k of [...RATE_KEYS, ...K_KEYS]) take(k, (v) => (s[k] = parseNumber(v, k)));
+  for (const k of [...RATE_KEYS, ...K_KEYS, ...PHYSICS_KEYS]) take(k, (v) => (s[k] = parseNumber(v, k)));
+  take('physics', (v) => (s.physics = parsePhysics(v, 'physics')));
   for (const k of MUTATION_KEYS) take(`mutation.${k}`, (v) => (s.mutation[k] = parseNumber(v, `mutation.${k}`)));
   for (const k of RANGE_KEYS) take(`ranges.${k}`, (v) => (s.ranges[k] = parsePair(v, `ranges.${k}`)));
   take('drag_form', (v) => (s.drag_form = parseDrag(v, 'drag_form')));
@@ -249,7 +307,8 @@ export function settingsFromStored(text: string | null): GuiSettings {
   if (o.version !== STORAGE_VERSION || typeof o.settings !== 'object' || o.settings === null) return s;
   const got = o.settings as Record<string, unknown>;
   const num = (x: unknown): x is number => typeof x === 'number' && Number.isFinite(x);
-  for (const k of [...RATE_KEYS, ...K_KEYS]) if (num(got[k])) s[k] = got[k];
+  for (const k of [...RATE_KEYS, ...K_KEYS, ...PHYSICS_KEYS]) if (num(got[k])) s[k] = got[k];
+  if (got.physics === 'adaptive' || got.physics === 'paper') s.physics = got.physics;
   const m = (got.mutation ?? {}) as Record<string, unknown>;
   for (const k of MUTATION_KEYS) if (num(m[k])) s.mutation[k] = m[k];
   const r = (got.ranges ?? {}) as Record<string, unknown>;

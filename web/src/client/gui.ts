@@ -22,6 +22,8 @@ import {
   K_PANEL_MAX,
   MUTATION_KEYS,
   PAPER,
+  PHYSICS_CAPS,
+  PHYSICS_KEYS,
   queryParams,
   RANGE_CAPS,
   RANGE_KEYS,
@@ -30,6 +32,8 @@ import {
   STORAGE_KEY,
   storedText,
   trainExtras,
+  swimFlags,
+  water,
   breedingShares,
   type DragForm,
   type GuiSettings,
@@ -174,6 +178,16 @@ export class SettingsPanel {
     return this.#s.drag_form;
   }
 
+  /** `evoswim swim` flags for the creature shown in this water. */
+  swimFlags(): string {
+    return swimFlags(this.#s);
+  }
+
+  /** The water of the creature shown: drag form, physics and heading window (gui-model `water`). */
+  water(): ReturnType<typeof water> {
+    return water(this.#s);
+  }
+
   view(): SettingsView {
     return { settings: this.settings(), seed: this.#seed.seed, paper: isPaper(this.#s), problem: this.#problem, checked: this.#checked };
   }
@@ -190,13 +204,13 @@ export class SettingsPanel {
 
   /** Takes `next`'s values into the panel's own object (the controls stay bound to it). */
   #assign(next: Readonly<GuiSettings>): void {
-    const dragWas = this.#s.drag_form;
+    const waterWas = JSON.stringify(water(this.#s));
     const n = copySettings(next);
     const { mutation, ranges, ...flat } = n;
     Object.assign(this.#s, flat);
     Object.assign(this.#s.mutation, mutation);
     Object.assign(this.#s.ranges, ranges);
-    this.#changed(dragWas !== this.#s.drag_form);
+    this.#changed(waterWas !== JSON.stringify(water(this.#s)));
   }
 
   #build(): void {
@@ -240,6 +254,21 @@ export class SettingsPanel {
     this.#keep(
       mark(water.add(s, 'drag_form', { 'consistent (l³, ours)': 'consistent', 'as printed (l²)': 'printed' }).name('hemisphere torque'), 'settings-drag_form'),
     ).onChange(() => this.#changed(true));
+
+    // The physics step: why it matters is in "How it works"; the paper's coarse
+    // step is here so a class can see the same creature both ways.
+    const physics = gui.addFolder('Physics: the step under each 0.05 s');
+    this.#keep(
+      mark(
+        physics.add(s, 'physics', { 'converged (error-controlled steps)': 'adaptive', "the paper's coarse step (one per 0.05 s)": 'paper' }).name('physics'),
+        'settings-physics',
+      ),
+    ).onChange(() => this.#changed(true));
+    const physicsNames = { muscle_stress: 'muscle peak stress (Pa)', muscle_time: 'muscle time constant (s)', heading_window: 'eq. 10 heading window (s)' };
+    for (const k of PHYSICS_KEYS) {
+      const { cap, step } = PHYSICS_CAPS[k];
+      this.#keep(mark(physics.add(s, k, cap[0], cap[1], step).name(physicsNames[k]), `settings-${k}`)).onChange(() => this.#changed(true));
+    }
 
     const follow = gui.addFolder('Path following: equation 11');
     const kNames = { k1: 'k1 × distance to path', k2: 'k2 × speed along it', k3: 'k3 × acceleration to target' };

@@ -127,7 +127,7 @@ function send(msg: ToWorker): void {
   worker.postMessage(msg);
 }
 
-// The settings panel (lil-gui): its values go into every run, and its drag form into the water of the creature shown.
+// The settings panel (lil-gui): its values go into every run, and its water (drag form, physics, heading window) into the creature shown.
 const settingsPanel = new SettingsPanel(element('settings'), {
   showError,
   currentError: () => (ui.error.hidden ? '' : (ui.error.textContent ?? '')),
@@ -154,7 +154,8 @@ function beginLoad(msg: ToWorker & { type: 'load' | 'load-random' | 'follow' }):
   state.steps = 0;
   playback.reset();
   ui.status.textContent = '';
-  send({ ...msg, drag: settingsPanel.dragForm() });
+  const w = settingsPanel.water();
+  send(msg.type === 'follow' ? { ...msg, drag: w.drag, physics: w.physics } : { ...msg, ...w });
 }
 
 function loadRandom(reason: string): void {
@@ -464,6 +465,7 @@ const genomes = new GenomePanel(
     pathJson: () => editor.pathJson(),
     pathName: () => editor.model.name,
     drag: () => settingsPanel.dragForm(),
+    swimFlags: () => settingsPanel.swimFlags(),
   },
   worker,
   editor,

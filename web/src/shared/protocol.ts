@@ -19,6 +19,10 @@ export interface LoadMessage {
   dt: number;
   /** The water's hemisphere torque (equations 6 to 8); absent: 'consistent'. */
   drag?: DragForm;
+  /** The physics (`PhysicsSettings` JSON text); absent: the default. */
+  physics?: string;
+  /** Equation 10's heading window (s); absent: the default. */
+  heading?: number;
 }
 
 /** Which hemisphere torque of equations 6 to 8 (sim-core `DragForm`): l^3, or l^2 as printed. */
@@ -30,6 +34,8 @@ export interface LoadRandomMessage {
   seed: number;
   dt: number;
   drag?: DragForm;
+  physics?: string;
+  heading?: number;
 }
 
 /**
@@ -41,6 +47,7 @@ export interface FollowMessage {
   genome: string;
   path: string;
   drag?: DragForm;
+  physics?: string;
 }
 
 /** Page → worker: advance `steps` fixed steps, then reply with `poses`. */
@@ -135,6 +142,18 @@ export interface EvolveSettings {
   /** sim-core `GenerationRanges`: Table 1's ranges, each `[min, max]`. */
   ranges?: Record<string, [number, number]>;
   drag_form?: DragForm;
+  /** sim-core `PhysicsSettings`; absent: the default. */
+  physics?: PhysicsSettingsJson;
+  /** Equation 10's heading window (s). */
+  heading_window?: number;
+}
+
+/** sim-core `PhysicsSettings` as the page sends it (missing fields: the core's defaults). */
+export interface PhysicsSettingsJson {
+  integrator?: 'adaptive' | 'fixed' | 'paper';
+  substeps?: number;
+  tolerance?: number;
+  muscle?: { stress?: number; time_constant?: number };
 }
 
 /** Page → coordinator: start a new run with a pool of `workers` evaluation workers. */
@@ -239,6 +258,10 @@ export interface EvalBatchMessage {
   cull: number | null;
   /** The run's `drag_form`; absent: 'consistent'. */
   drag?: DragForm;
+  /** The run's physics (`PhysicsSettings` JSON text); absent: the default. */
+  physics?: string;
+  /** Equation 10's heading window (s); absent: the default. */
+  heading?: number;
   items: EvalItem[];
 }
 
@@ -286,6 +309,7 @@ export interface TrainSettings {
   k2?: number;
   k3?: number;
   drag_form?: DragForm;
+  physics?: PhysicsSettingsJson;
 }
 
 /** Page → training coordinator: train `genome`'s brain on `path` (both JSON) with a pool of `workers`. */

@@ -76,6 +76,9 @@ interface Run {
   dt: number;
   /** The run's `drag_form` when it is not the default ('consistent'). */
   drag?: DragForm;
+  /** The run's physics (`PhysicsSettings` JSON text) and heading window, if given. */
+  physics?: string;
+  heading?: number;
   phase: EvolvePhase;
   schedule: GenerationSchedule | null;
   cull: number | null;
@@ -87,11 +90,17 @@ export function poolSize(requested: number): number {
   return Math.max(1, Math.min(MAX_WORKERS, Math.floor(requested)));
 }
 
-/** `steps`, `dt` and a `drag_form` other than the default of a settings JSON (`Evolution.settings_json()`). */
-function evalSettings(settingsJson: string): { steps: number; dt: number; drag?: DragForm } {
-  const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown; drag_form?: unknown };
+/** `steps`, `dt`, a `drag_form` other than the default, the physics and the heading window of a settings JSON (`Evolution.settings_json()`). */
+function evalSettings(settingsJson: string): { steps: number; dt: number; drag?: DragForm; physics?: string; heading?: number } {
+  const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown; drag_form?: unknown; physics?: unknown; heading_window?: unknown };
   if (typeof s.steps !== 'number' || typeof s.dt !== 'number') throw new Error('settings: no steps or dt');
-  return { steps: s.steps, dt: s.dt, ...(s.drag_form === 'printed' ? { drag: 'printed' as const } : {}) };
+  return {
+    steps: s.steps,
+    dt: s.dt,
+    ...(s.drag_form === 'printed' ? { drag: 'printed' as const } : {}),
+    ...(s.physics !== undefined ? { physics: JSON.stringify(s.physics) } : {}),
+    ...(typeof s.heading_window === 'number' ? { heading: s.heading_window } : {}),
+  };
 }
 
 /** `[{"index": i, "evaluation": <the evaluation JSON as the worker sent it>}]`, floats untouched. */
@@ -283,7 +292,7 @@ export class Coordinator {
       run.schedule,
       this.#runs,
       () => run.evolution.generation(),
-      (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, ...(run.drag ? { drag: run.drag } : {}), items }),
+      (k, id, items) => this.#deps.send(k, { type: 'eval-batch', batch: id, steps: run.steps, dt: run.dt, cull: run.cull, ...(run.drag ? { drag: run.drag } : {}), ...(run.physics !== undefined ? { physics: run.physics } : {}), ...(run.heading !== undefined ? { heading: run.heading } : {}), items }),
       run.steps,
     );
   }

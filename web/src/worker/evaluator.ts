@@ -2,8 +2,8 @@
 // (and the fake pools of the coordinators' tests) use exactly what the page runs.
 import { errorText, type DragForm, type EvalBatchMessage, type EvalBrainsMessage, type FromEvaluator } from '../shared/protocol';
 
-/** `evaluate_json(genome, steps, dt, cull, drag)`: the evaluation's JSON text (`drag` absent: 'consistent'). */
-export type EvaluateFn = (genome: string, steps: number, dt: number, cull: number | null, drag?: DragForm) => string;
+/** `evaluate_json(genome, steps, dt, cull, drag, physics, heading)`: the evaluation's JSON text (`drag` absent: 'consistent'; `physics`, `heading` absent: the defaults). */
+export type EvaluateFn = (genome: string, steps: number, dt: number, cull: number | null, drag?: DragForm, physics?: string, heading?: number) => string;
 
 /** `evaluate_brain(context, weights)`: stage 2's report JSON text. */
 export type EvaluateBrainFn = (context: string, weights: Float32Array) => string;
@@ -11,7 +11,7 @@ export type EvaluateBrainFn = (context: string, weights: Float32Array) => string
 /** Evaluates a batch in the order given; any failure fails the batch, in one line. */
 export function evaluateBatch(evaluate: EvaluateFn, msg: EvalBatchMessage): FromEvaluator {
   try {
-    const results = msg.items.map((item) => ({ index: item.index, evaluation: evaluate(item.genome, msg.steps, msg.dt, msg.cull, msg.drag) }));
+    const results = msg.items.map((item) => ({ index: item.index, evaluation: evaluate(item.genome, msg.steps, msg.dt, msg.cull, msg.drag, msg.physics, msg.heading) }));
     return { type: 'eval-results', batch: msg.batch, results };
   } catch (e) {
     return { type: 'eval-error', batch: msg.batch, message: errorText(e) };

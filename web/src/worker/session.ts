@@ -40,9 +40,9 @@ export interface FollowerLike {
 
 export interface SessionDeps {
   /** Builds a swimmer; throws an Error with a one-line message for a bad genome. */
-  makeSwimmer(genome: string, dt: number, drag?: DragForm): SwimmerLike;
+  makeSwimmer(genome: string, dt: number, drag?: DragForm, physics?: string, heading?: number): SwimmerLike;
   /** Builds a path follower; throws an Error with a one-line message for a bad genome or path. */
-  makeFollower?(genome: string, path: string, drag?: DragForm): FollowerLike;
+  makeFollower?(genome: string, path: string, drag?: DragForm, physics?: string): FollowerLike;
   randomGenome(seed: number): string;
 }
 
@@ -127,14 +127,14 @@ export class Session {
   handle(msg: ToWorker): FromWorker | null {
     switch (msg.type) {
       case 'load':
-        return this.#load(msg.genome, msg.dt, msg.drag);
+        return this.#load(msg.genome, msg.dt, msg.drag, msg.physics, msg.heading);
       case 'load-random':
-        return this.#load(this.#deps.randomGenome(msg.seed), msg.dt, msg.drag);
+        return this.#load(this.#deps.randomGenome(msg.seed), msg.dt, msg.drag, msg.physics, msg.heading);
       case 'follow': {
         const make = this.#deps.makeFollower;
         if (!make) throw new Error('this worker cannot follow paths');
         this.close();
-        return this.#start(msg.genome, followerBody(make(msg.genome, msg.path, msg.drag)));
+        return this.#start(msg.genome, followerBody(make(msg.genome, msg.path, msg.drag, msg.physics)));
       }
       case 'frame':
         return this.#frame(msg.steps, msg.overlay === true);
@@ -149,10 +149,10 @@ export class Session {
     this.#run = null;
   }
 
-  #load(genome: string, dt: number, drag?: DragForm): FromWorker {
+  #load(genome: string, dt: number, drag?: DragForm, physics?: string, heading?: number): FromWorker {
     // The old creature goes first, whether or not the new one builds.
     this.close();
-    return this.#start(genome, swimmerBody(this.#deps.makeSwimmer(genome, dt, drag)));
+    return this.#start(genome, swimmerBody(this.#deps.makeSwimmer(genome, dt, drag, physics, heading)));
   }
 
   #start(genome: string, swimmer: Body): FromWorker {

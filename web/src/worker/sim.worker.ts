@@ -17,8 +17,8 @@ function send(msg: FromWorker): void {
 }
 
 const session = new Session({
-  makeSwimmer: (genome, dt, drag) => new Swimmer(genome, dt, drag),
-  makeFollower: (genome, path, drag) => new Follower(genome, path, drag),
+  makeSwimmer: (genome, dt, drag, physics, heading) => new Swimmer(genome, dt, drag, physics, heading),
+  makeFollower: (genome, path, drag, physics) => new Follower(genome, path, drag, physics),
   randomGenome: (seed) => randomGenome(seed),
 });
 

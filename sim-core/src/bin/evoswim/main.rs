@@ -11,7 +11,9 @@ use sim_core::drag::{DragCoefficients, DragForm};
 use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
 use sim_core::random::random_genotype;
+use sim_core::physics::integrator::Integrator;
 use sim_core::swim::{swim_with, SwimSettings, MAX_STEPS};
+use sim_core::world::{PhysicsSettings, WorldSettings};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -155,14 +157,16 @@ fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
 fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     let a = Args::parse(
         raw,
-        &[
+        &with_physics(&[
             "--creature",
             "--steps",
             "--dt",
             "--trace",
+            "--poses",
             "--solver-iterations",
             "--engine",
-        ],
+            "--heading-window",
+        ]),
         &["--printed", "--quiet"],
     )?;
     let path = a.required("--creature")?;
@@ -170,10 +174,28 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
     let genotype = load_genome(path)?;
     let mut settings = SwimSettings::new(steps, dt).map_err(|e| Failure::Input(e.to_string()))?;
-    if a.has("--printed") {
-        settings.world.drag_form = DragForm::Printed;
-    }
+    let form = if a.has("--printed") {
+        DragForm::Printed
+    } else {
+        DragForm::Consistent
+    };
+    settings.world = WorldSettings {
+        heading: settings.world.heading,
+        ..physics(&a, PhysicsSettings::default())?.world(dt, form)
+    };
+    settings.world.heading.window = a.f32_in(
+        "--heading-window",
+        settings.world.heading.window,
+        0.0,
+        sim_core::fitness::MAX_HEADING_WINDOW,
+    )?;
     settings.world.engine = engine(&a)?;
+    if settings.world.engine != sim_core::physics::EngineKind::Featherstone
+        && settings.world.integrator != Integrator::Paper
+    {
+        // rapier steps only as the paper's integrator does.
+        settings.world.integrator = Integrator::Paper;
+    }
     settings.world.solver_iterations = a.u32_in(
         "--solver-iterations",
         settings.world.solver_iterations as u32,
@@ -187,7 +209,18 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
             String::from("step,time,com_x,com_y,com_z,vel_x,vel_y,vel_z,fitness\n"),
         )
     });
+    let mut poses = a.get("--poses").map(|p| (p.to_string(), String::new()));
     let report = swim_with(&genotype, &settings, |s| {
+        if let Some((_, buf)) = poses.as_mut() {
+            if s.steps_done() == 1 {
+                buf.push_str(&sim_core::swim::poses_header(s));
+                buf.push('\n');
+                buf.push_str(&sim_core::swim::poses_start_line(&genotype, &settings.world));
+                buf.push('\n');
+            }
+            buf.push_str(&sim_core::swim::poses_line(s));
+            buf.push('\n');
+        }
         if let Some((_, buf)) = trace.as_mut() {
             let c = s.com();
             let v = s.com_velocity();
@@ -208,6 +241,13 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
     if let Some((p, buf)) = trace {
         write_file(&p, &buf)?;
     }
+    if let Some((p, mut buf)) = poses {
+        if buf.is_empty() {
+            // Not one good step: the header and the start.
+            buf = sim_core::swim::poses_start(&genotype, &settings.world);
+        }
+        write_file(&p, &buf)?;
+    }
     Ok(report.to_json())
 }
 
@@ -218,7 +258,7 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     use std::time::Instant;
     let a = Args::parse(
         raw,
-        &["--creature", "--evals", "--threads", "--steps", "--engine"],
+        &with_physics(&["--creature", "--evals", "--threads", "--steps", "--engine"]),
         &["--quiet"],
     )?;
     let path = a
@@ -229,23 +269,32 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     let threads = a.u32_in("--threads", 1, 1, 256)? as usize;
     let genotype = load_genome(path)?;
     let mut settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
+    let physics = physics(&a, PhysicsSettings::default())?;
+    settings.world = physics.world(0.05, DragForm::Consistent);
     settings.world.engine = engine(&a)?;
+    if settings.world.engine != sim_core::physics::EngineKind::Featherstone {
+        settings.world.integrator = Integrator::Paper;
+    }
     let pool = thread_pool(threads)?;
     let one = |_: u32| {
         let t = Instant::now();
         let r = swim_with(&genotype, &settings, |_| {});
-        (t.elapsed().as_secs_f64(), r.steps as u64)
+        (t.elapsed().as_secs_f64(), r.steps as u64, r.substeps)
     };
     let warm = one(0);
     let start = Instant::now();
-    let results: Vec<(f64, u64)> = pool.install(|| (0..evals).into_par_iter().map(one).collect());
+    let results: Vec<(f64, u64, f64)> = pool.install(|| (0..evals).into_par_iter().map(one).collect());
     let wall = start.elapsed().as_secs_f64();
     let busy: f64 = results.iter().map(|r| r.0).sum();
     let total_steps: u64 = results.iter().map(|r| r.1).sum();
+    let physics_steps: f64 = results.iter().map(|r| r.1 as f64 * r.2).sum();
     let ph = sim_core::development::develop(&genotype);
     Ok(to_json(serde_json::json!({
         "creature": path,
         "micros_per_step": busy * 1e6 / total_steps as f64,
+        "micros_per_physics_step": busy * 1e6 / physics_steps,
+        "substeps": physics_steps / total_steps as f64,
+        "integrator": settings.world.integrator.name(),
         "steps_per_second": total_steps as f64 / wall,
         "evals_per_second": evals as f64 / wall,
         "evals": evals,
@@ -257,6 +306,56 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
         "threads": threads,
         "engine": settings.world.engine.name(),
     })))
+}
+
+/// The flags every simulating command takes for its physics, over `base` (the
+/// settings file's, or the defaults): `--physics adaptive|fixed|paper` and
+/// `--substeps K` (K equal physics steps a step; 50 is the reference).
+const PHYSICS_FLAGS: [&str; 4] = ["--physics", "--substeps", "--muscle-stress", "--muscle-time"];
+
+fn physics(a: &Args, base: PhysicsSettings) -> Result<PhysicsSettings, Failure> {
+    let mut p = base;
+    if let Some(name) = a.get("--physics") {
+        p.integrator = Integrator::from_name(name).ok_or_else(|| {
+            Failure::Input(format!(
+                "--physics must be adaptive, fixed or paper, not {name:?}"
+            ))
+        })?;
+    }
+    if a.get("--substeps").is_some() {
+        p = p.with_substeps(a.u32_in("--substeps", 1, 1, 1000)?);
+    }
+    let (lo, hi) = sim_core::mass::MUSCLE_STRESS_RANGE;
+    p.muscle.stress = a.f32_in("--muscle-stress", p.muscle.stress, lo, hi)?;
+    let (lo, hi) = sim_core::mass::MUSCLE_TIME_RANGE;
+    p.muscle.time_constant = a.f32_in("--muscle-time", p.muscle.time_constant, lo, hi)?;
+    p.validate().map_err(|e| Failure::Input(e.to_string()))?;
+    Ok(p)
+}
+
+/// The physics in a provenance's `made_by`: nothing for the default.
+fn physics_flags(p: &PhysicsSettings) -> String {
+    let mut f = match p.integrator {
+        Integrator::Adaptive => String::new(),
+        Integrator::Fixed => format!(" --substeps {}", p.substeps),
+        Integrator::Paper if p.substeps > 1 => format!(" --physics paper --substeps {}", p.substeps),
+        Integrator::Paper => " --physics paper".into(),
+    };
+    let d = sim_core::mass::Muscle::default();
+    if p.muscle.stress != d.stress {
+        f += &format!(" --muscle-stress {}", p.muscle.stress);
+    }
+    if p.muscle.time_constant != d.time_constant {
+        f += &format!(" --muscle-time {}", p.muscle.time_constant);
+    }
+    f
+}
+
+/// Valued flags of a command plus the physics flags.
+fn with_physics<'a>(flags: &[&'a str]) -> Vec<&'a str> {
+    let mut v = flags.to_vec();
+    v.extend(PHYSICS_FLAGS);
+    v
 }
 
 /// `--engine featherstone|rapier` (default featherstone; see `sim_core::physics`).
@@ -283,6 +382,10 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
             "--out",
             "--dt",
             "--settings",
+            "--physics",
+            "--substeps",
+            "--muscle-stress",
+            "--muscle-time",
         ],
         &["--quiet", "--phase-shift", "--no-cull"],
     )?;
@@ -299,6 +402,7 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
         dt: a.f32_in("--dt", base.dt, 1e-4, 0.2)?,
         phase_shift: a.has("--phase-shift") || base.phase_shift,
         interim_cull: !a.has("--no-cull") && base.interim_cull,
+        physics: physics(&a, base.physics)?,
         ..base
     };
     if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
@@ -319,7 +423,7 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     let ph = sim_core::development::develop(&champion.genotype);
     let mut best = champion.genotype.clone();
     let made_by = format!(
-        "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}",
+        "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
         a.get("--settings")
             .map(|f| format!(" --settings {f}"))
             .unwrap_or_default(),
@@ -327,6 +431,7 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
         settings.population,
         settings.generations,
         settings.steps,
+        physics_flags(&settings.physics),
         if settings.phase_shift {
             " --phase-shift"
         } else {
@@ -423,6 +528,10 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
             "--out",
             "--hidden-factor",
             "--settings",
+            "--physics",
+            "--substeps",
+            "--muscle-stress",
+            "--muscle-time",
         ],
         &["--quiet"],
     )?;
@@ -441,6 +550,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         generations: u32_given(&a, "--generations", 1, 100_000)?.unwrap_or(base.generations),
         steps: u32_given(&a, "--steps", 1, MAX_STEPS)?.unwrap_or(base.steps),
         hidden_factor: a.f32_in("--hidden-factor", base.hidden_factor, 1.0, 2.0)?,
+        physics: physics(&a, base.physics)?,
         ..base
     };
     if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
@@ -472,10 +582,11 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
         .unwrap_or_else(|| serde_json::json!({}));
     provenance["stage2"] = serde_json::json!({
         "made_by": format!(
-            "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}",
+            "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}{}",
             a.get("--also-paths").map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
             a.get("--settings").map(|f| format!(" --settings {f}")).unwrap_or_default(),
-            settings.seed, settings.population, settings.generations, settings.steps
+            settings.seed, settings.population, settings.generations, settings.steps,
+            physics_flags(&settings.physics)
         ),
         "engine": sim_core::physics::EngineKind::default().name(),
         "path": path_file,
@@ -512,11 +623,12 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
     use sim_core::follow::{follow, report_json, report_settings};
     let a = Args::parse(
         raw,
-        &["--creature", "--path", "--steps", "--trace"],
+        &with_physics(&["--creature", "--path", "--steps", "--trace"]),
         &["--quiet"],
     )?;
     let creature_file = a.required("--creature")?;
     let path_file = a.required("--path")?;
+    let physics = physics(&a, PhysicsSettings::default())?;
     let creature = load_genome(creature_file)?;
     let path = load_path(path_file)?;
     let steps = match a.get("--steps") {
@@ -524,7 +636,7 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
         None => None,
     };
     let (settings, place) =
-        report_settings(&creature, &path, steps).map_err(|e| Failure::Input(e.to_string()))?;
+        report_settings(&creature, &path, steps, &physics).map_err(|e| Failure::Input(e.to_string()))?;
     struct Trace(Option<String>);
     impl sim_core::follow::Observer for Trace {
         fn step(&mut self, s: &sim_core::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
@@ -565,12 +677,20 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
 /// The developed body as a MuJoCo model: to FILE with `--out` (then a JSON summary
 /// on stdout), or the XML itself on stdout.
 fn cmd_mjcf(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(raw, &["--creature", "--out", "--dt"], &["--quiet"])?;
+    let a = Args::parse(raw, &with_physics(&["--creature", "--out", "--dt"]), &["--quiet"])?;
     let path = a.required("--creature")?;
     let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
     let genotype = load_genome(path)?;
     let ph = sim_core::development::develop(&genotype);
-    let xml = sim_core::mjcf::to_mjcf(&ph, dt, path);
+    // MuJoCo's timestep: the physics step. Adaptive steps vary; their typical size
+    // is the reference's (`--substeps 50`) unless a count is given.
+    let physics = physics(&a, PhysicsSettings::default())?;
+    let substeps = match physics.integrator {
+        Integrator::Adaptive => sim_core::world::REFERENCE_SUBSTEPS,
+        _ => physics.substeps,
+    };
+    let timestep = dt / substeps as f32;
+    let xml = sim_core::mjcf::to_mjcf(&ph, timestep, path);
     match a.get("--out") {
         Some(out) => {
             write_file(out, &xml)?;
@@ -579,6 +699,8 @@ fn cmd_mjcf(raw: &[String]) -> Result<String, Failure> {
                 "body_parts": ph.parts.len(),
                 "dofs": ph.dofs(),
                 "dt": dt,
+                "timestep": timestep,
+                "substeps": substeps,
             })))
         }
         None => Ok(xml.trim_end().to_string()),

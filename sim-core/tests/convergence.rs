@@ -1,0 +1,146 @@
+//! Sims' law, guarded: a result that changes when the physics is refined is the
+//! integrator's, and a GA finds every such leak. The default physics (adaptive
+//! steps) must give the distance and fitness of the reference (50 equal physics
+//! steps under each 0.05 s step) within 10% or a tenth of a body length, for every
+//! shipped creature, random ones, and the champions of short fresh evolutions; those
+//! champions must also swim somewhere; parts must stay solid.
+use sim_core::files::read_text_file;
+use sim_core::ga::evaluation::{evaluate, EvalSettings};
+use sim_core::ga::stage1::{EvolveSettings, Stage1};
+use sim_core::genotype::Genotype;
+use sim_core::random::random_genotype;
+use sim_core::swim::{swim, SwimReport, SwimSettings};
+use sim_core::world::{PhysicsSettings, REFERENCE_SUBSTEPS};
+
+fn run(g: &Genotype, steps: u32, physics: PhysicsSettings) -> SwimReport {
+    let mut s = SwimSettings::new(steps, 0.05).unwrap();
+    let heading = s.world.heading;
+    s.world = physics.world(0.05, Default::default());
+    s.world.heading = heading;
+    swim(g, &s)
+}
+
+fn reference() -> PhysicsSettings {
+    PhysicsSettings::default().with_substeps(REFERENCE_SUBSTEPS)
+}
+
+/// Within 10% of the reference, or within `slack` of it.
+fn agrees(a: f64, b: f64, slack: f64) -> bool {
+    (a - b).abs() <= (0.1 * b.abs()).max(slack)
+}
+
+/// The default and the reference agree on distance and fitness; both reports.
+fn converges(name: &str, g: &Genotype, steps: u32) -> (SwimReport, SwimReport) {
+    let d = run(g, steps, PhysicsSettings::default());
+    let r = run(g, steps, reference());
+    let slack = 0.1 * d.body_length as f64;
+    assert!(!d.blew_up && !r.blew_up, "{name}: blew up");
+    assert!(
+        agrees(d.distance, r.distance, slack),
+        "{name}: distance {} by default, {} refined (body length {})",
+        d.distance,
+        r.distance,
+        d.body_length
+    );
+    // Equation 10 is about 1.5 times a distance: the same slack, scaled.
+    assert!(
+        agrees(d.fitness, r.fitness, 1.5 * slack),
+        "{name}: fitness {} by default, {} refined",
+        d.fitness,
+        r.fitness
+    );
+    (d, r)
+}
+
+fn shipped(name: &str) -> Genotype {
+    let p = format!("{}/../public/creatures/{name}", env!("CARGO_MANIFEST_DIR"));
+    Genotype::from_json(&read_text_file(std::path::Path::new(&p)).unwrap()).unwrap()
+}
+
+#[test]
+fn every_shipped_creature_converges_and_stays_solid() {
+    let dir = format!("{}/../public/creatures", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 4, "{names:?}");
+    for name in &names {
+        let (d, r) = converges(name, &shipped(name), 500);
+        assert!(d.max_penetration <= 0.01, "{name}: parts {} m into each other", d.max_penetration);
+        assert!(r.max_penetration <= 0.01, "{name}: refined, parts {} m into each other", r.max_penetration);
+    }
+}
+
+#[test]
+fn random_creatures_converge_and_are_born_solid() {
+    for seed in 0..12u64 {
+        let g = random_genotype(seed);
+        assert_eq!(
+            sim_core::development::develop(&g).overlap(),
+            0.0,
+            "random creature {seed} is born overlapping"
+        );
+        let (d, _) = converges(&format!("random {seed}"), &g, 500);
+        assert!(d.max_penetration <= 0.01, "random {seed}: {}", d.max_penetration);
+    }
+}
+
+/// Runs a short stage 1 to its end and returns the champion.
+fn champion(seed: u64) -> Genotype {
+    let settings = EvolveSettings {
+        seed,
+        population: 24,
+        generations: 6,
+        steps: 300,
+        ..Default::default()
+    };
+    let eval: EvalSettings = settings.eval();
+    let mut run = Stage1::new(settings).unwrap();
+    while !run.is_done() {
+        let cull = run.cull_threshold();
+        let results: Vec<_> = run
+            .ask()
+            .into_iter()
+            .map(|(index, g)| (index, evaluate(g, &eval, cull)))
+            .collect();
+        run.tell(results).unwrap();
+    }
+    run.champion.unwrap().genotype
+}
+
+#[test]
+fn fresh_champions_converge_and_swim_somewhere() {
+    for seed in [11u64, 12, 13] {
+        let g = champion(seed);
+        let (d, r) = converges(&format!("champion of seed {seed}"), &g, 500);
+        // Somewhere: most of its motion is net displacement, not sloshing.
+        let ratio = d.net_speed / d.mean_speed.max(1e-9);
+        assert!(ratio >= 0.5, "seed {seed}: net {} over mean {} m/s", d.net_speed, d.mean_speed);
+        assert!(d.distance > 0.5 * d.body_length as f64, "seed {seed}: {} m", d.distance);
+        assert!(d.max_penetration <= 0.01 && r.max_penetration <= 0.01, "seed {seed}: {}", d.max_penetration);
+    }
+}
+
+#[test]
+fn the_papers_step_differs_from_the_reference() {
+    // The guard's other side: the earlier default, one semi-implicit step of
+    // 0.05 s, still differs from the reference for the creature it evolved.
+    // (docs/model.md, "The physics step".)
+    let g = shipped("reference.json");
+    let paper = PhysicsSettings {
+        integrator: sim_core::physics::integrator::Integrator::Paper,
+        ..Default::default()
+    };
+    let p = run(&g, 500, paper);
+    let r = run(&g, 500, reference());
+    assert!(p.substeps == 1.0 && r.substeps == REFERENCE_SUBSTEPS as f64);
+    assert!(
+        !agrees(p.distance, r.distance, 0.0),
+        "the paper's step gave {} m, the reference {} m",
+        p.distance,
+        r.distance
+    );
+}
