@@ -74,6 +74,24 @@ export function wholeFlag(flags, name, fallback, [min, max] = [1, Number.MAX_SAF
 }
 
 /** One line, whatever the message held. */
+/**
+ * `--substeps K` and `--physics adaptive|fixed|paper`, as the native CLI takes
+ * them, as sim-core `PhysicsSettings` JSON text; undefined for the default.
+ */
+export function physicsJson(flags) {
+  const p = {};
+  if (flags.has('--physics')) {
+    const name = flags.get('--physics');
+    if (!['adaptive', 'fixed', 'paper'].includes(name)) throw new UsageError('--physics', `must be adaptive, fixed or paper, not ${JSON.stringify(name)}`);
+    p.integrator = name;
+  }
+  if (flags.has('--substeps')) {
+    p.substeps = wholeFlag(flags, '--substeps', 1, [1, 1000]);
+    if (p.integrator === undefined || p.integrator === 'adaptive') p.integrator = 'fixed';
+  }
+  return Object.keys(p).length === 0 ? undefined : JSON.stringify(p);
+}
+
 export function oneLine(message) {
   return String(message).replace(/\s*[\r\n]+\s*/g, ' ').trim();
 }

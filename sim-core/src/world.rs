@@ -1047,7 +1047,8 @@ impl Swimmer {
         }
         self.enforce(laws);
         self.record_drags_now();
-        self.drive_motors(t0 + dt, phase0 + dt / dur);
+        // The targets shown: equation 1 at the time the step ends (`time()` after it).
+        self.drive_motors((self.steps + 1) as f32 * dt, phase0 + dt / dur);
         let p = self.penetration();
         self.max_penetration = self.max_penetration.max(p);
         Ok(())

@@ -92,9 +92,9 @@ fn random_creatures_converge_and_are_born_solid() {
 fn champion(seed: u64) -> Genotype {
     let settings = EvolveSettings {
         seed,
-        population: 24,
-        generations: 6,
-        steps: 300,
+        population: 30,
+        generations: 12,
+        steps: 400,
         ..Default::default()
     };
     let eval: EvalSettings = settings.eval();
