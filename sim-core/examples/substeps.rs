@@ -7,16 +7,61 @@ use sim_core::world::{Swimmer, WorldSettings};
 fn main() {
     for path in std::env::args().skip(1) {
         let g = Genotype::from_json(&read_text_file(std::path::Path::new(&path)).unwrap()).unwrap();
-        let tol: f32 = std::env::var("TOL").ok().and_then(|t| t.parse().ok()).unwrap_or(sim_core::physics::integrator::TOLERANCE);
-        let base = WorldSettings { tolerance: tol, ..WorldSettings::default() };
+        let tol: f32 = std::env::var("TOL")
+            .ok()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(sim_core::physics::integrator::TOLERANCE);
+        let base = WorldSettings {
+            tolerance: tol,
+            ..WorldSettings::default()
+        };
         let cases = [
             ("all", base.clone()),
-            ("no contacts", WorldSettings { contacts: false, ..base.clone() }),
-            ("no limits", WorldSettings { joint_limits: false, ..base.clone() }),
-            ("no water", WorldSettings { water: false, ..base.clone() }),
-            ("no motors", WorldSettings { motors: false, ..base.clone() }),
-            ("vlm 0.1", WorldSettings { virtual_link_mass: 0.1, ..base.clone() }),
-            ("slow muscle", WorldSettings { muscle: sim_core::mass::Muscle { time_constant: 0.04, ..Default::default() }, ..base.clone() }),
+            (
+                "no contacts",
+                WorldSettings {
+                    contacts: false,
+                    ..base.clone()
+                },
+            ),
+            (
+                "no limits",
+                WorldSettings {
+                    joint_limits: false,
+                    ..base.clone()
+                },
+            ),
+            (
+                "no water",
+                WorldSettings {
+                    water: false,
+                    ..base.clone()
+                },
+            ),
+            (
+                "no motors",
+                WorldSettings {
+                    motors: false,
+                    ..base.clone()
+                },
+            ),
+            (
+                "vlm 0.1",
+                WorldSettings {
+                    virtual_link_mass: 0.1,
+                    ..base.clone()
+                },
+            ),
+            (
+                "slow muscle",
+                WorldSettings {
+                    muscle: sim_core::mass::Muscle {
+                        time_constant: 0.04,
+                        ..Default::default()
+                    },
+                    ..base.clone()
+                },
+            ),
         ];
         let mut line = format!("{:28}", path.rsplit('/').next().unwrap());
         for (name, ws) in cases {
@@ -27,7 +72,10 @@ fn main() {
                 }
             }
             let d = s.straight_fitness().distance(s.com());
-            line += &format!(" {name}: {:.1} ({d:.3})", s.physics_steps() as f64 / s.steps_done().max(1) as f64);
+            line += &format!(
+                " {name}: {:.1} ({d:.3})",
+                s.physics_steps() as f64 / s.steps_done().max(1) as f64
+            );
         }
         println!("{line}");
     }

@@ -79,7 +79,9 @@ impl Phenotype {
     pub fn capsules(&self) -> Vec<crate::physics::contact::Capsule> {
         self.parts
             .iter()
-            .map(|p| crate::physics::contact::Capsule::new(p.position, p.rotation, p.length, p.radius))
+            .map(|p| {
+                crate::physics::contact::Capsule::new(p.position, p.rotation, p.length, p.radius)
+            })
             .collect()
     }
 
@@ -223,7 +225,12 @@ pub fn develop_with(g: &Genotype, muscle: &Muscle) -> Phenotype {
                     points: d.controller.points.clone(),
                     phase: d.controller.phase,
                     // Set from the joint's effective inertia once the body is grown.
-                    gains: MotorGains::for_joint(&Muscle::default(), parent_radius, radius, about_joint),
+                    gains: MotorGains::for_joint(
+                        &Muscle::default(),
+                        parent_radius,
+                        radius,
+                        about_joint,
+                    ),
                 }
             })
             .collect();
@@ -294,7 +301,11 @@ fn set_motor_gains(ph: &mut Phenotype, muscle: &Muscle) {
         };
         for d in &mut joint.dofs {
             let m = inverse[h];
-            let inertia = if m > 0.0 && m.is_finite() { 1.0 / m } else { d.gains.inertia };
+            let inertia = if m > 0.0 && m.is_finite() {
+                1.0 / m
+            } else {
+                d.gains.inertia
+            };
             d.gains = MotorGains::for_joint(muscle, pr, r, inertia);
             h += 1;
         }

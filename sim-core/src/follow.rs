@@ -79,7 +79,13 @@ pub struct Placement {
 
 /// Measures the creature's straight-swimming heading and turns it onto the path.
 pub fn placement(g: &Genotype, path: &Path, dt: f32) -> Placement {
-    placement_in(g, path, dt, DragForm::Consistent, &PhysicsSettings::default())
+    placement_in(
+        g,
+        path,
+        dt,
+        DragForm::Consistent,
+        &PhysicsSettings::default(),
+    )
 }
 
 /// `placement` in water of the given drag form, with the given physics.
@@ -180,7 +186,12 @@ impl Follower {
     }
 
     /// `new` in water of the given drag form, with the given physics.
-    pub fn in_world(g: &Genotype, path: Path, drag_form: DragForm, physics: &PhysicsSettings) -> Follower {
+    pub fn in_world(
+        g: &Genotype,
+        path: Path,
+        drag_form: DragForm,
+        physics: &PhysicsSettings,
+    ) -> Follower {
         let place = placement_in(g, &path, crate::world::DT, drag_form, physics);
         let body_length = develop(g).body_length;
         let settings = FollowSettings {
@@ -519,7 +530,10 @@ pub fn combine(reports: &[FollowReport]) -> FollowReport {
         blew_up: reports.iter().any(|r| r.blew_up),
         body_length: reports[0].body_length,
         substeps: reports.iter().map(|r| r.substeps).sum::<f64>() / n,
-        max_penetration: reports.iter().map(|r| r.max_penetration).fold(0.0, f32::max),
+        max_penetration: reports
+            .iter()
+            .map(|r| r.max_penetration)
+            .fold(0.0, f32::max),
     }
 }
 

@@ -206,11 +206,20 @@ mod tests {
             let (v, w) = s.part_velocity(i);
             let q = s.part_rotation(i);
             let p = &ph.parts[i];
-            let c = DragCoefficients::new(p.radius, p.length, WATER_DENSITY, s.settings().drag_form);
+            let c =
+                DragCoefficients::new(p.radius, p.length, WATER_DENSITY, s.settings().drag_form);
             let (f, t) = c.raw(q.inverse() * v, q.inverse() * w);
             let (f, t) = (q * f, q * t);
-            assert!((d.force - f).length() <= 1e-4 * f.length().max(1.0), "part {i}: {} vs {f}", d.force);
-            assert!((d.torque - t).length() <= 1e-4 * t.length().max(1.0), "part {i}: {} vs {t}", d.torque);
+            assert!(
+                (d.force - f).length() <= 1e-4 * f.length().max(1.0),
+                "part {i}: {} vs {f}",
+                d.force
+            );
+            assert!(
+                (d.torque - t).length() <= 1e-4 * t.length().max(1.0),
+                "part {i}: {} vs {t}",
+                d.torque
+            );
             assert!(d.force.dot(v) < 0.0, "part {i}");
         }
     }
@@ -328,14 +337,23 @@ mod tests {
         // is equation 1 at the time the step ended.
         let mut s = swimmer(11);
         let ph = s.phenotype().clone();
-        let dofs: Vec<_> = ph.parts.iter().filter_map(|p| p.joint.as_ref()).flat_map(|j| j.dofs.clone()).collect();
+        let dofs: Vec<_> = ph
+            .parts
+            .iter()
+            .filter_map(|p| p.joint.as_ref())
+            .flat_map(|j| j.dofs.clone())
+            .collect();
         for n in 1..=37u32 {
             s.step().unwrap();
             let t = s.time();
             for (k, d) in s.dof_states().iter().enumerate() {
                 let dof = &dofs[k];
                 let u = control_signal(&dof.points, ph.cycle_duration, dof.phase, t);
-                assert_eq!(d.target, target_angle(u, dof.min, dof.max), "step {n} dof {k}");
+                assert_eq!(
+                    d.target,
+                    target_angle(u, dof.min, dof.max),
+                    "step {n} dof {k}"
+                );
             }
         }
     }

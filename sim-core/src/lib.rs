@@ -27,4 +27,3 @@ pub mod ranges;
 pub mod rng;
 pub mod swim;
 pub mod world;
-

@@ -70,7 +70,11 @@ impl Default for Muscle {
 impl Muscle {
     pub fn validate(&self) -> Result<(), crate::error::InputError> {
         crate::error::check_range("muscle.stress", self.stress, MUSCLE_STRESS_RANGE)?;
-        crate::error::check_range("muscle.time_constant", self.time_constant, MUSCLE_TIME_RANGE)
+        crate::error::check_range(
+            "muscle.time_constant",
+            self.time_constant,
+            MUSCLE_TIME_RANGE,
+        )
     }
 
     /// A joint limit's spring and damper: twice as quick as the muscle, critically

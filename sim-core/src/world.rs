@@ -269,6 +269,16 @@ struct Stop {
 /// torque is continuous as the limit is reached.
 const STOP_RAMP: f32 = 0.01;
 
+/// Where a physics step starts: the time, the brain's cycle phase, its size and
+/// the error control's tolerance (0: none).
+#[derive(Clone, Copy)]
+struct StepAt {
+    t: f32,
+    phase: f32,
+    h: f32,
+    tol: f32,
+}
+
 /// What the explicit integrators need, allocated once.
 struct Work {
     stages: Stages,
@@ -693,7 +703,10 @@ impl Swimmer {
         let k = self.settings.fixed_substeps().unwrap_or(1);
         let h = self.settings.dt / k as f32;
         for j in 0..k {
-            self.drive_motors(t + j as f32 * h, self.cycle_phase + j as f32 * h / self.cycle_duration());
+            self.drive_motors(
+                t + j as f32 * h,
+                self.cycle_phase + j as f32 * h / self.cycle_duration(),
+            );
             self.set_springs();
             let before = self.momentum();
             let (force, torque) = self.apply_limited_drag(h);
@@ -745,7 +758,8 @@ impl Swimmer {
             work.capsules.clear();
             for (i, p) in self.phenotype.parts.iter().enumerate() {
                 let st = self.engine.state(i);
-                work.capsules.push(Capsule::new(st.position, st.rotation, p.length, p.radius));
+                work.capsules
+                    .push(Capsule::new(st.position, st.rotation, p.length, p.radius));
             }
             let engine = &self.engine;
             let velocity_at = |i: usize, x: Vec3| {
@@ -781,9 +795,7 @@ impl Swimmer {
         phase: f32,
         out: &mut BodyRate,
     ) -> Option<(Vec3, Vec3, f32)> {
-        let Engine::Featherstone(fb) = &mut self.engine else {
-            unreachable!("the explicit integrators step our own engine")
-        };
+        let fb = self.engine.featherstone_mut();
         fb.articulation_mut().restore(y);
         let forces = self.stage_forces(work, t, phase);
         let Swimmer {
@@ -795,9 +807,7 @@ impl Swimmer {
             first_inertia,
             ..
         } = self;
-        let Engine::Featherstone(fb) = engine else {
-            unreachable!()
-        };
+        let fb = engine.featherstone_mut();
         // The motors' and stops' torques, their quickness kept as the inertia they
         // move changes with the pose (`crate::mass::Muscle`): gains times D / D0.
         let mut torque = |link: usize, q: f32, qd: f32, d: f32| -> f32 {
@@ -840,13 +850,11 @@ impl Swimmer {
         &mut self,
         work: &mut Work,
         y0: &BodyState,
-        t: f32,
-        phase: f32,
-        h: f32,
-        tol: f32,
+        at: StepAt,
         before: &Momentum,
         first_known: bool,
     ) -> Option<(f32, Vec3, Vec3, Vec3)> {
+        let StepAt { t, phase, h, tol } = at;
         let tab = &BOGACKI_SHAMPINE;
         let dur = self.cycle_duration();
         let mut k = std::mem::take(&mut work.stages.k);
@@ -862,7 +870,13 @@ impl Swimmer {
             }
             if !(i == 0 && first_known) {
                 let ki = &mut k[i];
-                match self.stage(work, &stage, t + tab.c[i] * h, phase + tab.c[i] * h / dur, ki) {
+                match self.stage(
+                    work,
+                    &stage,
+                    t + tab.c[i] * h,
+                    phase + tab.c[i] * h / dur,
+                    ki,
+                ) {
                     Some((f, tq, depth)) => {
                         work.forces[i] = (f, tq);
                         self.max_penetration = self.max_penetration.max(depth);
@@ -894,9 +908,7 @@ impl Swimmer {
             } else {
                 0.0
             };
-            let Engine::Featherstone(fb) = &mut self.engine else {
-                unreachable!()
-            };
+            let fb = self.engine.featherstone_mut();
             fb.articulation_mut().restore(&next);
             work.stages.next = next;
             Some((err, force, torque, before.com + com_v * h))
@@ -955,7 +967,10 @@ impl Swimmer {
     /// One step of `dt` by Bogacki-Shampine steps: `substeps` equal ones
     /// (`Integrator::Fixed`), or as many as the error control asks (`Adaptive`).
     fn explicit_step(&mut self, t0: f32) -> Result<(), String> {
-        let mut work = self.work.take().expect("an explicit integrator has its work space");
+        let mut work = self
+            .work
+            .take()
+            .expect("an explicit integrator has its work space");
         let result = self.explicit_steps(&mut work, t0);
         self.work = Some(work);
         result
@@ -964,7 +979,11 @@ impl Swimmer {
     fn explicit_steps(&mut self, work: &mut Work, t0: f32) -> Result<(), String> {
         let dt = self.settings.dt;
         let fixed = self.settings.fixed_substeps();
-        let tol = if fixed.is_some() { 0.0 } else { self.settings.tolerance };
+        let tol = if fixed.is_some() {
+            0.0
+        } else {
+            self.settings.tolerance
+        };
         let phase0 = self.cycle_phase;
         let dur = self.cycle_duration();
         let (mut done, mut tries, mut taken) = (0.0f32, 0u32, 0u32);
@@ -997,13 +1016,10 @@ impl Swimmer {
                     integrator::MAX_TRIES
                 ));
             }
-            let y0 = match &self.engine {
-                Engine::Featherstone(f) => f.articulation().snapshot(),
-                #[cfg(feature = "rapier")]
-                Engine::Rapier(_) => unreachable!(),
-            };
+            let y0 = self.engine.featherstone().articulation().snapshot();
             let (t, phase) = (t0 + done, phase0 + done / dur);
-            let step = self.rk_step(work, &y0, t, phase, h, tol, &laws, first_known);
+            let at = StepAt { t, phase, h, tol };
+            let step = self.rk_step(work, &y0, at, &laws, first_known);
             let accepted = match step {
                 Some((err, force, torque, want_x)) if err <= 1.0 => {
                     laws = Momentum {
@@ -1039,9 +1055,7 @@ impl Swimmer {
                 }
                 // The first stage, at y0, still holds if it was evaluated.
                 first_known = step.is_some();
-                let Engine::Featherstone(fb) = &mut self.engine else {
-                    unreachable!()
-                };
+                let fb = self.engine.featherstone_mut();
                 fb.articulation_mut().restore(&y0);
             }
         }

@@ -69,8 +69,16 @@ fn every_shipped_creature_converges_and_stays_solid() {
     assert!(names.len() >= 4, "{names:?}");
     for name in &names {
         let (d, r) = converges(name, &shipped(name), 500);
-        assert!(d.max_penetration <= 0.01, "{name}: parts {} m into each other", d.max_penetration);
-        assert!(r.max_penetration <= 0.01, "{name}: refined, parts {} m into each other", r.max_penetration);
+        assert!(
+            d.max_penetration <= 0.01,
+            "{name}: parts {} m into each other",
+            d.max_penetration
+        );
+        assert!(
+            r.max_penetration <= 0.01,
+            "{name}: refined, parts {} m into each other",
+            r.max_penetration
+        );
     }
 }
 
@@ -84,7 +92,11 @@ fn random_creatures_converge_and_are_born_solid() {
             "random creature {seed} is born overlapping"
         );
         let (d, _) = converges(&format!("random {seed}"), &g, 500);
-        assert!(d.max_penetration <= 0.01, "random {seed}: {}", d.max_penetration);
+        assert!(
+            d.max_penetration <= 0.01,
+            "random {seed}: {}",
+            d.max_penetration
+        );
     }
 }
 
@@ -118,9 +130,22 @@ fn fresh_champions_converge_and_swim_somewhere() {
         let (d, r) = converges(&format!("champion of seed {seed}"), &g, 500);
         // Somewhere: most of its motion is net displacement, not sloshing.
         let ratio = d.net_speed / d.mean_speed.max(1e-9);
-        assert!(ratio >= 0.5, "seed {seed}: net {} over mean {} m/s", d.net_speed, d.mean_speed);
-        assert!(d.distance > 0.5 * d.body_length as f64, "seed {seed}: {} m", d.distance);
-        assert!(d.max_penetration <= 0.01 && r.max_penetration <= 0.01, "seed {seed}: {}", d.max_penetration);
+        assert!(
+            ratio >= 0.5,
+            "seed {seed}: net {} over mean {} m/s",
+            d.net_speed,
+            d.mean_speed
+        );
+        assert!(
+            d.distance > 0.5 * d.body_length as f64,
+            "seed {seed}: {} m",
+            d.distance
+        );
+        assert!(
+            d.max_penetration <= 0.01 && r.max_penetration <= 0.01,
+            "seed {seed}: {}",
+            d.max_penetration
+        );
     }
 }
 

@@ -209,10 +209,7 @@ fn the_ga_improves() {
     );
     let first = run.history[0].best;
     let last = run.history.last().unwrap().best;
-    assert!(
-        last > 1.5 * first,
-        "{first} -> {last}"
-    );
+    assert!(last > 1.5 * first, "{first} -> {last}");
     assert!(run.history.last().unwrap().mean > 1.5 * run.history[0].mean);
 }
 

@@ -324,7 +324,8 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
     let g = creature("s-curve-follower");
     assert!(g.brain.is_some());
     let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, -15.0, 0.0)]).unwrap();
-    let (settings, place) = sim_core::follow::report_settings(&g, &path, None, &Default::default()).unwrap();
+    let (settings, place) =
+        sim_core::follow::report_settings(&g, &path, None, &Default::default()).unwrap();
     let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
     assert!(r.progress > 0.9, "{r:?}");
     assert!(r.mean_dmin < r.body_length as f64, "{r:?}");

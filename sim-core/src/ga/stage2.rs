@@ -207,7 +207,13 @@ impl Stage2 {
         let dofs = ph.dofs();
         let hidden = ((inputs(dofs) as f32 * settings.hidden_factor).round() as usize).max(1);
         let len = chromosome_length(dofs, hidden);
-        let placement = placement_in(&creature, path, settings.dt, settings.drag_form, &settings.physics);
+        let placement = placement_in(
+            &creature,
+            path,
+            settings.dt,
+            settings.drag_form,
+            &settings.physics,
+        );
         let population = (0..settings.population)
             .map(|i| {
                 if i == 0 {

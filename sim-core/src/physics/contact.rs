@@ -168,7 +168,8 @@ pub fn pairs(parents: &[Option<usize>], masses: &[f32], first: &[Capsule]) -> Ve
             if parents[b] == Some(a) || parents[a] == Some(b) {
                 continue;
             }
-            if joints_between(parents, a, b) <= NEAR_KIN && overlap(&first[a], &first[b]).is_some() {
+            if joints_between(parents, a, b) <= NEAR_KIN && overlap(&first[a], &first[b]).is_some()
+            {
                 continue;
             }
             let m = masses[a] * masses[b] / (masses[a] + masses[b]);
@@ -239,13 +240,23 @@ mod tests {
         );
         assert!(((x - y).length() - 0.5).abs() < 1e-6);
         // Beyond the ends: end to end.
-        let (x, y) = closest_points(Vec3::ZERO, Vec3::X, Vec3::new(3.0, 0.0, 0.0), Vec3::new(4.0, 0.0, 0.0));
+        let (x, y) = closest_points(
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(3.0, 0.0, 0.0),
+            Vec3::new(4.0, 0.0, 0.0),
+        );
         assert!((x - Vec3::X).length() < 1e-6 && (y - Vec3::new(3.0, 0.0, 0.0)).length() < 1e-6);
     }
 
     #[test]
     fn overlapping_capsules_are_pushed_apart_along_the_line_between_them() {
-        let a = Capsule::new(Vec3::new(0.0, 0.15, 0.0), Quat::from_rotation_y(1.5707964), 1.0, 0.1);
+        let a = Capsule::new(
+            Vec3::new(0.0, 0.15, 0.0),
+            Quat::from_rotation_y(1.5707964),
+            1.0,
+            0.1,
+        );
         let b = Capsule::new(Vec3::ZERO, Quat::IDENTITY, 1.0, 0.1);
         let (depth, n, at) = overlap(&a, &b).expect("they overlap");
         assert!((depth - 0.05).abs() < 1e-5, "{depth}");
@@ -253,20 +264,43 @@ mod tests {
         assert!((at - Vec3::new(0.0, 0.075, 0.0)).length() < 1e-5, "{at}");
         let far = Capsule::new(Vec3::new(0.0, 0.3, 0.0), Quat::IDENTITY, 1.0, 0.1);
         assert!(overlap(&far, &b).is_none());
-        let pair = Pair { a: 0, b: 1, stiffness: 1000.0, damping: 10.0 };
+        let pair = Pair {
+            a: 0,
+            b: 1,
+            stiffness: 1000.0,
+            damping: 10.0,
+        };
         // At rest: the spring alone; separating fast: never a pull.
         let (f, _, _) = force(&pair, &a, &b, |_, _| Vec3::ZERO).unwrap();
         assert!((f - Vec3::Y * 50.0).length() < 1e-2, "{f}");
-        let (f, _, _) = force(&pair, &a, &b, |i, _| if i == 0 { Vec3::Y * 100.0 } else { Vec3::ZERO }).unwrap();
+        let (f, _, _) = force(&pair, &a, &b, |i, _| {
+            if i == 0 {
+                Vec3::Y * 100.0
+            } else {
+                Vec3::ZERO
+            }
+        })
+        .unwrap();
         assert_eq!(f, Vec3::ZERO);
     }
 
     #[test]
     fn parent_and_child_are_never_a_pair() {
         let apart: Vec<Capsule> = (0..4)
-            .map(|i| Capsule::new(Vec3::new(3.0 * i as f32, 0.0, 0.0), Quat::IDENTITY, 1.0, 0.1))
+            .map(|i| {
+                Capsule::new(
+                    Vec3::new(3.0 * i as f32, 0.0, 0.0),
+                    Quat::IDENTITY,
+                    1.0,
+                    0.1,
+                )
+            })
             .collect();
-        let p = pairs(&[None, Some(0), Some(1), Some(0)], &[1.0, 1.0, 2.0, 2.0], &apart);
+        let p = pairs(
+            &[None, Some(0), Some(1), Some(0)],
+            &[1.0, 1.0, 2.0, 2.0],
+            &apart,
+        );
         let ab: Vec<(usize, usize)> = p.iter().map(|p| (p.a, p.b)).collect();
         assert_eq!(ab, vec![(0, 2), (1, 3), (2, 3)]);
         // Reduced mass 1 * 2 / 3.
@@ -275,7 +309,11 @@ mod tests {
         // 2 and its grandparent 0, apart, still are.
         let mut first = apart.clone();
         first[3] = first[1];
-        let p = pairs(&[None, Some(0), Some(1), Some(0)], &[1.0, 1.0, 2.0, 2.0], &first);
+        let p = pairs(
+            &[None, Some(0), Some(1), Some(0)],
+            &[1.0, 1.0, 2.0, 2.0],
+            &first,
+        );
         let ab: Vec<(usize, usize)> = p.iter().map(|p| (p.a, p.b)).collect();
         assert_eq!(ab, vec![(0, 2), (2, 3)]);
         assert_eq!(joints_between(&[None, Some(0), Some(1), Some(0)], 2, 3), 3);

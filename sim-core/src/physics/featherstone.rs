@@ -116,7 +116,12 @@ impl BodyState {
             lin += k.accel * hw;
             ang += k.alpha * hw;
         }
-        out.root = LinkState { position: pos, rotation: Quat::from_vec4(rot), linvel: lin, angvel: ang };
+        out.root = LinkState {
+            position: pos,
+            rotation: Quat::from_vec4(rot),
+            linvel: lin,
+            angvel: ang,
+        };
         for i in 0..self.q.len() {
             let (mut q, mut qd) = (self.q[i], self.qd[i]);
             for (k, &w) in rates.iter().zip(weights) {
@@ -139,7 +144,9 @@ impl BodyState {
         let dq = Quat::from_xyzw(w.x, w.y, w.z, 0.0) * r.rotation;
         out.root = LinkState {
             position: r.position + rate.velocity * h,
-            rotation: Quat::from_vec4(glam::Vec4::from(r.rotation) + glam::Vec4::from(dq) * (0.5 * h)),
+            rotation: Quat::from_vec4(
+                glam::Vec4::from(r.rotation) + glam::Vec4::from(dq) * (0.5 * h),
+            ),
             linvel: r.linvel + rate.accel * h,
             angvel: r.angvel + rate.alpha * h,
         };
@@ -427,7 +434,11 @@ impl Articulation {
     /// Each hinge's articulated inertia D as the last `derivative` found it (index =
     /// link; the root's 0).
     pub fn hinge_inertias(&self) -> Vec<f32> {
-        self.scratch.iter().enumerate().map(|(i, s)| if i == 0 { 0.0 } else { s.d }).collect()
+        self.scratch
+            .iter()
+            .enumerate()
+            .map(|(i, s)| if i == 0 { 0.0 } else { s.d })
+            .collect()
     }
 
     /// The time derivative of the state now, under the external forces set and

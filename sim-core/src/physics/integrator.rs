@@ -34,7 +34,12 @@ pub struct Tableau {
 /// Bogacki-Shampine 3(2).
 pub const BOGACKI_SHAMPINE: Tableau = Tableau {
     c: &[0.0, 0.5, 0.75, 1.0],
-    a: &[&[], &[0.5], &[0.0, 0.75], &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0]],
+    a: &[
+        &[],
+        &[0.5],
+        &[0.0, 0.75],
+        &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0],
+    ],
     b: &[2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0],
     b_hat: &[7.0 / 24.0, 0.25, 1.0 / 3.0, 0.125],
     order: 3.0,
@@ -169,10 +174,19 @@ mod tests {
         let bc2: f32 = t.b.iter().zip(t.c).map(|(b, c)| b * c * c).sum();
         let bac: f32 = (0..4)
             .map(|i| {
-                t.b[i] * t.a[i].iter().enumerate().map(|(j, a)| a * t.c[j]).sum::<f32>()
+                t.b[i]
+                    * t.a[i]
+                        .iter()
+                        .enumerate()
+                        .map(|(j, a)| a * t.c[j])
+                        .sum::<f32>()
             })
             .sum();
-        assert!((bc - 0.5).abs() < 1e-6 && (bc2 - 1.0 / 3.0).abs() < 1e-6 && (bac - 1.0 / 6.0).abs() < 1e-6);
+        assert!(
+            (bc - 0.5).abs() < 1e-6
+                && (bc2 - 1.0 / 3.0).abs() < 1e-6
+                && (bac - 1.0 / 6.0).abs() < 1e-6
+        );
     }
 
     #[test]

@@ -223,7 +223,11 @@ pub fn hinge_inverse_inertias(skeleton: &Skeleton) -> Vec<f32> {
             torque[l] = 1.0;
             let ok = body.articulation.derivative(&torque, &mut rate);
             torque[l] = 0.0;
-            if ok { rate.qdd[l] } else { 0.0 }
+            if ok {
+                rate.qdd[l]
+            } else {
+                0.0
+            }
         })
         .collect()
 }
@@ -238,7 +242,26 @@ pub enum Engine {
 }
 
 impl Engine {
+    /// Our own engine's body (the explicit integrators step only it).
+    pub fn featherstone(&self) -> &FeatherstoneBody {
+        match self {
+            Engine::Featherstone(f) => f,
+            #[cfg(feature = "rapier")]
+            Engine::Rapier(_) => unreachable!("the explicit integrators step our own engine"),
+        }
+    }
+
+    pub fn featherstone_mut(&mut self) -> &mut FeatherstoneBody {
+        match self {
+            Engine::Featherstone(f) => f,
+            #[cfg(feature = "rapier")]
+            Engine::Rapier(_) => unreachable!("the explicit integrators step our own engine"),
+        }
+    }
+
     pub fn new(kind: EngineKind, skeleton: &Skeleton, dt: f32, solver_iterations: usize) -> Engine {
+        #[cfg(not(feature = "rapier"))]
+        let _ = (dt, solver_iterations);
         match kind {
             EngineKind::Featherstone => Engine::Featherstone(FeatherstoneBody::new(skeleton)),
             #[cfg(feature = "rapier")]

@@ -10,8 +10,8 @@ use args::{Args, Fail};
 use sim_core::drag::{DragCoefficients, DragForm};
 use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
-use sim_core::random::random_genotype;
 use sim_core::physics::integrator::Integrator;
+use sim_core::random::random_genotype;
 use sim_core::swim::{swim_with, SwimSettings, MAX_STEPS};
 use sim_core::world::{PhysicsSettings, WorldSettings};
 use std::io::Write;
@@ -215,7 +215,10 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
             if s.steps_done() == 1 {
                 buf.push_str(&sim_core::swim::poses_header(s));
                 buf.push('\n');
-                buf.push_str(&sim_core::swim::poses_start_line(&genotype, &settings.world));
+                buf.push_str(&sim_core::swim::poses_start_line(
+                    &genotype,
+                    &settings.world,
+                ));
                 buf.push('\n');
             }
             buf.push_str(&sim_core::swim::poses_line(s));
@@ -283,7 +286,8 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     };
     let warm = one(0);
     let start = Instant::now();
-    let results: Vec<(f64, u64, f64)> = pool.install(|| (0..evals).into_par_iter().map(one).collect());
+    let results: Vec<(f64, u64, f64)> =
+        pool.install(|| (0..evals).into_par_iter().map(one).collect());
     let wall = start.elapsed().as_secs_f64();
     let busy: f64 = results.iter().map(|r| r.0).sum();
     let total_steps: u64 = results.iter().map(|r| r.1).sum();
@@ -311,7 +315,12 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
 /// The flags every simulating command takes for its physics, over `base` (the
 /// settings file's, or the defaults): `--physics adaptive|fixed|paper` and
 /// `--substeps K` (K equal physics steps a step; 50 is the reference).
-const PHYSICS_FLAGS: [&str; 4] = ["--physics", "--substeps", "--muscle-stress", "--muscle-time"];
+const PHYSICS_FLAGS: [&str; 4] = [
+    "--physics",
+    "--substeps",
+    "--muscle-stress",
+    "--muscle-time",
+];
 
 fn physics(a: &Args, base: PhysicsSettings) -> Result<PhysicsSettings, Failure> {
     let mut p = base;
@@ -338,7 +347,9 @@ fn physics_flags(p: &PhysicsSettings) -> String {
     let mut f = match p.integrator {
         Integrator::Adaptive => String::new(),
         Integrator::Fixed => format!(" --substeps {}", p.substeps),
-        Integrator::Paper if p.substeps > 1 => format!(" --physics paper --substeps {}", p.substeps),
+        Integrator::Paper if p.substeps > 1 => {
+            format!(" --physics paper --substeps {}", p.substeps)
+        }
         Integrator::Paper => " --physics paper".into(),
     };
     let d = sim_core::mass::Muscle::default();
@@ -635,8 +646,8 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
         Some(_) => Some(a.u32_in("--steps", 1000, 1, MAX_STEPS)?),
         None => None,
     };
-    let (settings, place) =
-        report_settings(&creature, &path, steps, &physics).map_err(|e| Failure::Input(e.to_string()))?;
+    let (settings, place) = report_settings(&creature, &path, steps, &physics)
+        .map_err(|e| Failure::Input(e.to_string()))?;
     struct Trace(Option<String>);
     impl sim_core::follow::Observer for Trace {
         fn step(&mut self, s: &sim_core::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
@@ -677,7 +688,11 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
 /// The developed body as a MuJoCo model: to FILE with `--out` (then a JSON summary
 /// on stdout), or the XML itself on stdout.
 fn cmd_mjcf(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(raw, &with_physics(&["--creature", "--out", "--dt"]), &["--quiet"])?;
+    let a = Args::parse(
+        raw,
+        &with_physics(&["--creature", "--out", "--dt"]),
+        &["--quiet"],
+    )?;
     let path = a.required("--creature")?;
     let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
     let genotype = load_genome(path)?;
