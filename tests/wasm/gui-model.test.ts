@@ -55,8 +55,10 @@ describe('the settings panel and the core', () => {
   it('has the core’s defaults as the paper’s values', () => {
     const core = JSON.parse(defaultEvolveSettingsJson()) as Record<string, unknown>;
     const e = evolveExtras(PAPER);
+    const physics = core.physics as { integrator: string; muscle: { stress: number; time_constant: number } };
+    expect({ integrator: physics.integrator, muscle: physics.muscle }).toEqual(e.physics);
     for (const [k, v] of Object.entries(e)) {
-      if (k === 'ranges' || k === 'mutation') continue;
+      if (k === 'ranges' || k === 'mutation' || k === 'physics') continue;
       // sim-core writes its f32 values in their shortest form: 0.2, not 0.20000000298023224.
       expect(core[k], k).toEqual(v);
     }
@@ -67,7 +69,8 @@ describe('the settings panel and the core', () => {
     for (const [k, v] of Object.entries(e.mutation)) expect(mutation[k], k).toEqual(v);
     expect(Object.keys(mutation).sort()).toEqual(Object.keys(e.mutation).sort());
     const train = JSON.parse(defaultTrainSettingsJson()) as Record<string, unknown>;
-    expect({ k1: train.k1, k2: train.k2, k3: train.k3, drag_form: train.drag_form }).toEqual(trainExtras(PAPER));
+    const tp = train.physics as { integrator: string; muscle: unknown };
+    expect({ k1: train.k1, k2: train.k2, k3: train.k3, drag_form: train.drag_form, physics: { integrator: tp.integrator, muscle: tp.muscle } }).toEqual(trainExtras(PAPER));
   });
 
   it('accepts the paper’s values, and says what is wrong with bad ones in one line', () => {

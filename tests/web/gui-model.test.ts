@@ -13,7 +13,9 @@ import {
   settingsFromQuery,
   settingsFromStored,
   storedText,
+  swimFlags,
   trainExtras,
+  water,
 } from '../../web/src/client/gui-model';
 
 describe('the settings panel model', () => {
@@ -42,10 +44,32 @@ describe('the settings panel model', () => {
     s.ranges.radius[1] = 0.2;
     expect(PAPER.ranges.radius).toEqual([0.1, 0.4]);
     const e = evolveExtras(s);
-    expect(Object.keys(e).sort()).toEqual(['copy_rate', 'crossover_rate', 'drag_form', 'elite_fraction', 'fitter_probability', 'graft_rate', 'mutation', 'random_rate', 'ranges'].sort());
+    expect(Object.keys(e).sort()).toEqual(['copy_rate', 'crossover_rate', 'drag_form', 'elite_fraction', 'fitter_probability', 'graft_rate', 'heading_window', 'mutation', 'physics', 'random_rate', 'ranges'].sort());
+    expect(e.physics).toEqual({ integrator: 'adaptive', muscle: { stress: 300000, time_constant: 0.04 } });
     expect(e.ranges.radius).toEqual([0.1, 0.2]);
     expect(e.mutation.step).toBe(0.1);
-    expect(trainExtras({ ...s, k2: 5, drag_form: 'printed' })).toEqual({ k1: 0.1, k2: 5, k3: 1, drag_form: 'printed' });
+    expect(trainExtras({ ...s, k2: 5, drag_form: 'printed', physics: 'paper' })).toEqual({
+      k1: 0.1,
+      k2: 5,
+      k3: 1,
+      drag_form: 'printed',
+      physics: { integrator: 'paper', muscle: { stress: 300000, time_constant: 0.04 } },
+    });
+  });
+
+  it('carries the physics into the URL, the water of the creature shown and the check command', () => {
+    const s = copySettings(PAPER);
+    expect(swimFlags(s)).toBe('');
+    expect(JSON.parse(water(s).physics)).toEqual({ integrator: 'adaptive', muscle: { stress: 300000, time_constant: 0.04 } });
+    s.physics = 'paper';
+    s.muscle_time = 0.02;
+    s.heading_window = 0;
+    expect(queryParams(s)).toEqual({ physics: 'paper', muscle_time: '0.02', heading_window: '0' });
+    expect(settingsFromQuery('?physics=paper&muscle_time=0.02&heading_window=0').settings).toEqual(s);
+    expect(swimFlags(s)).toBe(' --physics paper --muscle-time 0.02 --heading-window 0');
+    expect(water(s).heading).toBe(0);
+    expect(settingsFromQuery('?physics=quick').errors).toEqual(['URL physics: "quick" is neither adaptive nor paper']);
+    expect(settingsFromStored(storedText(s))).toEqual(s);
   });
 
   it('shows the breeding rates as the shares the core draws them with', () => {
