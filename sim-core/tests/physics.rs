@@ -231,45 +231,4 @@ fn blow_up_is_detected_and_reported() {
     assert!(s.step().is_err());
 }
 
-#[test]
-fn shipped_swimmers_swim_alike_at_a_finer_step() {
-    // A GA breeds for whatever the integrator rewards; a swimmer whose speed is
-    // numerical error loses it when the step shrinks. No shipped creature may move
-    // with much more energy or get much further at dt 0.05 than at dt 0.01. (The
-    // coarse step is the more damped one: backward Euler's springs and the drag
-    // bound both dissipate, so the other direction is looser.) Measured for the
-    // evolved swimmers: 1.4 to 1.65 times the distance at dt 0.05, with less energy;
-    // before the drag bound of `limited_drag` an evolved swimmer went 4.8 times as far.
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../public/creatures");
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "json") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        let g = sim_core::genotype::Genotype::from_json(&text).unwrap();
-        let run = |dt: f32| {
-            let mut s = Swimmer::new(&g, &settings(dt));
-            let n = (25.0 / dt).round() as usize;
-            let mut energy = 0.0f64;
-            for _ in 0..n {
-                s.step().unwrap();
-                energy += s.kinetic_energy() as f64;
-            }
-            (s.straight_fitness().distance(s.com()), energy / n as f64)
-        };
-        let (d_coarse, e_coarse) = run(0.05);
-        let (d_fine, e_fine) = run(0.01);
-        let name = path.display();
-        assert!(
-            e_coarse < 1.5 * e_fine && e_fine < 4.0 * e_coarse,
-            "{name}: energy {e_coarse} vs {e_fine}"
-        );
-        if d_fine > 1.0 {
-            assert!(
-                d_coarse < 2.0 * d_fine && d_fine < 4.0 * d_coarse,
-                "{name}: distance {d_coarse} vs {d_fine}"
-            );
-        }
-    }
-}
+// The shipped creatures against the refined physics: `tests/convergence.rs`.

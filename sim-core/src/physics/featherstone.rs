@@ -356,32 +356,7 @@ impl Articulation {
     /// articulated inertia cannot be inverted.
     pub fn step(&mut self, dt: f32) -> bool {
         let n = self.links.len();
-        let o = self.root.position;
-        // Pass 1, outwards: velocities, velocity-product terms, bias forces.
-        for i in 0..n {
-            let st = self.states[i];
-            let l = &self.links[i];
-            let r = st.position - o;
-            let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
-            let rot = Mat3::from_quat(st.rotation);
-            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
-            let inertia = Inertia::rigid(l.mass, r, ic);
-            let (f, t) = self.external[i];
-            let f_ext = Spatial::new(t + r.cross(f), f);
-            let pa = v.cross_force(inertia.apply(v)) - f_ext;
-            let (s, c) = if i == 0 {
-                (Spatial::ZERO, Spatial::ZERO)
-            } else {
-                let axis = self.hinge_axis[i];
-                let s = Spatial::new(axis, (self.hinge_point[i] - o).cross(axis));
-                (s, v.cross_motion(s.scale(self.qd[i])))
-            };
-            let sc = &mut self.scratch[i];
-            sc.s = s;
-            sc.c = c;
-            sc.rigid = inertia;
-            sc.bias = pa;
-        }
+        self.bias_pass();
         for i in 1..n {
             self.scratch[i].stop = self.limit_hit(i, self.qd[i], dt);
         }
@@ -457,59 +432,15 @@ impl Articulation {
         torque: &mut dyn FnMut(usize, f32, f32, f32) -> f32,
         rate: &mut BodyRate,
     ) -> bool {
-        let n = self.links.len();
-        let o = self.root.position;
-        for i in 0..n {
-            let st = self.states[i];
-            let l = &self.links[i];
-            let r = st.position - o;
-            let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
-            let rot = Mat3::from_quat(st.rotation);
-            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
-            let inertia = Inertia::rigid(l.mass, r, ic);
-            let (f, t) = self.external[i];
-            let f_ext = Spatial::new(t + r.cross(f), f);
-            let pa = v.cross_force(inertia.apply(v)) - f_ext;
-            let (s, c) = if i == 0 {
-                (Spatial::ZERO, Spatial::ZERO)
-            } else {
-                let axis = self.hinge_axis[i];
-                let s = Spatial::new(axis, (self.hinge_point[i] - o).cross(axis));
-                (s, v.cross_motion(s.scale(self.qd[i])))
-            };
-            let sc = &mut self.scratch[i];
-            sc.s = s;
-            sc.c = c;
-            sc.ia = inertia;
-            sc.pa = pa;
-        }
-        for i in (1..n).rev() {
-            let parent = self.links[i].parent.unwrap_or(0);
-            let sc = self.scratch[i];
-            let u_vec = sc.ia.apply(sc.s);
-            let d = sc.s.dot(u_vec);
-            let u = torque(i, self.q[i], self.qd[i], d) - sc.s.dot(sc.pa);
-            let ia = sc.ia.minus_outer(u_vec, d);
-            let pa = sc.pa + ia.apply(sc.c) + u_vec.scale(u / d);
-            let sc = &mut self.scratch[i];
-            sc.u_vec = u_vec;
-            sc.d = d;
-            sc.u = u;
-            let p = &mut self.scratch[parent];
-            p.ia.add(&ia);
-            p.pa += pa;
-        }
-        let Some(a0) = self.scratch[0].ia.solve(Spatial::ZERO - self.scratch[0].pa) else {
+        self.bias_pass();
+        let links = std::mem::take(&mut self.links);
+        let a0 = self.solve(&mut |i, q, qd, d| (torque(i, q, qd, d), 0.0), &links);
+        self.links = links;
+        let Some(a0) = a0 else {
             return false;
         };
-        self.scratch[0].a = a0;
-        for i in 1..n {
-            let parent = self.links[i].parent.unwrap_or(0);
-            let sc = self.scratch[i];
-            let a = self.scratch[parent].a + sc.c;
-            let qdd = (sc.u - sc.u_vec.dot(a)) / sc.d;
-            self.scratch[i].a = a + sc.s.scale(qdd);
-            rate.qdd[i] = qdd;
+        for i in 1..self.links.len() {
+            rate.qdd[i] = self.scratch[i].qdd;
         }
         let root = &self.root;
         rate.velocity = root.linvel;
@@ -541,29 +472,84 @@ impl Articulation {
     /// accelerations, into `scratch[i].qdd`). Returns the root's acceleration, or
     /// `None` if its articulated inertia cannot be inverted.
     fn accelerations(&mut self, dt: f32) -> Option<Spatial> {
+        let springs = std::mem::take(&mut self.springs);
+        let stops: Vec<Option<f32>> = self.scratch.iter().map(|sc| sc.stop).collect();
+        let links = std::mem::take(&mut self.links);
+        let result = self.solve(
+            &mut |i, q, qd, d0| {
+                let spring = springs[i];
+                let damping = links[i].damping;
+                let mut implicit = damping * dt + spring.stiffness * dt * dt;
+                let mut tau = spring.stiffness * (spring.rest - q - qd * dt) - damping * qd;
+                if let Some(stop) = stops[i] {
+                    // A stiff implicit spring to the limit, LIMIT_STIFFNESS times the joint's
+                    // articulated inertia: the hinge ends the step (nearly) on the limit,
+                    // and the stop's torque reaches the whole tree like any joint torque.
+                    let kappa = LIMIT_STIFFNESS * d0;
+                    implicit += kappa;
+                    tau += kappa / (dt * dt) * (stop - q - qd * dt);
+                }
+                (tau, implicit)
+            },
+            &links,
+        );
+        self.springs = springs;
+        self.links = links;
+        result
+    }
+
+    /// Pass 1, outwards: each link's motion subspace, velocity-product term, own
+    /// spatial inertia and bias force (with the external forces), into `scratch`.
+    fn bias_pass(&mut self) {
         let n = self.links.len();
+        let o = self.root.position;
+        for i in 0..n {
+            let st = self.states[i];
+            let l = &self.links[i];
+            let r = st.position - o;
+            let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
+            let rot = Mat3::from_quat(st.rotation);
+            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
+            let inertia = Inertia::rigid(l.mass, r, ic);
+            let (f, t) = self.external[i];
+            let f_ext = Spatial::new(t + r.cross(f), f);
+            let pa = v.cross_force(inertia.apply(v)) - f_ext;
+            let (s, c) = if i == 0 {
+                (Spatial::ZERO, Spatial::ZERO)
+            } else {
+                let axis = self.hinge_axis[i];
+                let s = Spatial::new(axis, (self.hinge_point[i] - o).cross(axis));
+                (s, v.cross_motion(s.scale(self.qd[i])))
+            };
+            let sc = &mut self.scratch[i];
+            sc.s = s;
+            sc.c = c;
+            sc.rigid = inertia;
+            sc.bias = pa;
+        }
+    }
+
+    /// ABA passes 2 (inwards: articulated inertias and bias forces) and 3 (outwards:
+    /// accelerations, into `scratch[i].qdd`), from pass 1's results. Each hinge's
+    /// torque and the inertia its implicit terms add come from `hinge(link, q, q',
+    /// D)`, D its articulated inertia about its axis. Returns the root's spatial
+    /// acceleration, or `None` if its articulated inertia cannot be inverted.
+    fn solve(
+        &mut self,
+        hinge: &mut dyn FnMut(usize, f32, f32, f32) -> (f32, f32),
+        links: &[LinkSpec],
+    ) -> Option<Spatial> {
+        let n = links.len();
         for sc in &mut self.scratch {
             sc.ia = sc.rigid;
             sc.pa = sc.bias;
         }
         for i in (1..n).rev() {
-            let parent = self.links[i].parent.unwrap_or(0);
-            let spring = self.springs[i];
-            let damping = self.links[i].damping;
+            let parent = links[i].parent.unwrap_or(0);
             let sc = self.scratch[i];
             let u_vec = sc.ia.apply(sc.s);
             let d0 = sc.s.dot(u_vec);
-            let (q, qd) = (self.q[i], self.qd[i]);
-            let mut implicit = damping * dt + spring.stiffness * dt * dt;
-            let mut tau = spring.stiffness * (spring.rest - q - qd * dt) - damping * qd;
-            if let Some(stop) = sc.stop {
-                // A stiff implicit spring to the limit, LIMIT_STIFFNESS times the joint's
-                // articulated inertia: the hinge ends the step (nearly) on the limit,
-                // and the stop's torque reaches the whole tree like any joint torque.
-                let kappa = LIMIT_STIFFNESS * d0;
-                implicit += kappa;
-                tau += kappa / (dt * dt) * (stop - q - qd * dt);
-            }
+            let (tau, implicit) = hinge(i, self.q[i], self.qd[i], d0);
             let d = d0 + implicit;
             let u = tau - sc.s.dot(sc.pa);
             let ia = sc.ia.minus_outer(u_vec, d);
@@ -581,7 +567,7 @@ impl Articulation {
             .solve(Spatial::ZERO - self.scratch[0].pa)?;
         self.scratch[0].a = a0;
         for i in 1..n {
-            let parent = self.links[i].parent.unwrap_or(0);
+            let parent = links[i].parent.unwrap_or(0);
             let sc = self.scratch[i];
             let a = self.scratch[parent].a + sc.c;
             let qdd = (sc.u - sc.u_vec.dot(a)) / sc.d;
