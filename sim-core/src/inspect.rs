@@ -178,6 +178,13 @@ mod tests {
         Swimmer::new(&random_genotype(seed), &WorldSettings::default())
     }
 
+    /// Part `i`'s drag shown is `f`, `t` (world axes), to f32 rounding.
+    fn assert_drag(i: usize, d: &PartDrag, f: Vec3, t: Vec3) {
+        let close = |a: Vec3, b: Vec3| (a - b).length() <= 1e-4 * b.length().max(1.0);
+        assert!(close(d.force, f), "part {i}: {} vs {f}", d.force);
+        assert!(close(d.torque, t), "part {i}: {} vs {t}", d.torque);
+    }
+
     fn paper() -> WorldSettings {
         WorldSettings {
             integrator: crate::physics::integrator::Integrator::Paper,
@@ -209,17 +216,7 @@ mod tests {
             let c =
                 DragCoefficients::new(p.radius, p.length, WATER_DENSITY, s.settings().drag_form);
             let (f, t) = c.raw(q.inverse() * v, q.inverse() * w);
-            let (f, t) = (q * f, q * t);
-            assert!(
-                (d.force - f).length() <= 1e-4 * f.length().max(1.0),
-                "part {i}: {} vs {f}",
-                d.force
-            );
-            assert!(
-                (d.torque - t).length() <= 1e-4 * t.length().max(1.0),
-                "part {i}: {} vs {t}",
-                d.torque
-            );
+            assert_drag(i, d, q * f, q * t);
             assert!(d.force.dot(v) < 0.0, "part {i}");
         }
     }
@@ -251,17 +248,7 @@ mod tests {
                 s.settings().dt,
                 ph.parts.len(),
             );
-            let (f, t) = (q * f, q * t);
-            assert!(
-                (d.force - f).length() <= 1e-4 * f.length().max(1.0),
-                "part {i}: {} vs {f}",
-                d.force
-            );
-            assert!(
-                (d.torque - t).length() <= 1e-4 * t.length().max(1.0),
-                "part {i}: {} vs {t}",
-                d.torque
-            );
+            assert_drag(i, d, q * f, q * t);
             // Equation 2: the force points straight against the part's velocity.
             assert!(d.force.dot(v) < 0.0, "part {i}");
             assert!(d.force.normalize().dot(v.normalize()) < -0.9999, "part {i}");

@@ -566,8 +566,8 @@ impl Articulation {
             .ia
             .solve(Spatial::ZERO - self.scratch[0].pa)?;
         self.scratch[0].a = a0;
-        for i in 1..n {
-            let parent = links[i].parent.unwrap_or(0);
+        for (i, link) in links.iter().enumerate().skip(1) {
+            let parent = link.parent.unwrap_or(0);
             let sc = self.scratch[i];
             let a = self.scratch[parent].a + sc.c;
             let qdd = (sc.u - sc.u_vec.dot(a)) / sc.d;
