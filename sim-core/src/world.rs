@@ -118,16 +118,6 @@ impl WorldSettings {
         })
     }
 
-    /// `substeps` equal physics steps a step (`--substeps K`): Bogacki-Shampine steps,
-    /// or the paper's Euler steps if that is the integrator.
-    pub fn with_substeps(mut self, substeps: u32) -> Self {
-        self.substeps = substeps.max(1);
-        if self.integrator == Integrator::Adaptive {
-            self.integrator = Integrator::Fixed;
-        }
-        self
-    }
-
     /// Physics steps a step: the fixed count, or `None` where adaptive.
     pub fn fixed_substeps(&self) -> Option<u32> {
         match self.integrator {
@@ -187,16 +177,6 @@ impl PhysicsSettings {
             muscle: self.muscle,
             drag_form,
             ..Default::default()
-        }
-    }
-
-    /// A short description for reports: "adaptive", "fixed 50", "paper".
-    pub fn describe(&self) -> String {
-        match self.integrator {
-            Integrator::Adaptive => "adaptive".into(),
-            Integrator::Fixed => format!("fixed {}", self.substeps),
-            Integrator::Paper if self.substeps > 1 => format!("paper {}", self.substeps),
-            Integrator::Paper => "paper".into(),
         }
     }
 }

@@ -586,3 +586,230 @@ fn train_takes_k_weights_from_a_settings_file() {
         "k3: -2 is out of range [0, 100]",
     );
 }
+
+fn json_of(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn substeps_and_physics_reach_every_simulating_command() {
+    let creature = "../public/creatures/reference.json";
+    let path = "../public/paths/s-curve.json";
+    // swim: the default is adaptive (a mean of physics steps), --substeps K exactly K.
+    let d = json_of(&run(&["swim", "--creature", creature, "--steps", "40"]));
+    assert_eq!(d["integrator"], "adaptive");
+    assert!(d["substeps"].as_f64().unwrap() >= 1.0);
+    assert!(d["max_penetration"].as_f64().unwrap() >= 0.0);
+    let k = json_of(&run(&[
+        "swim",
+        "--creature",
+        creature,
+        "--steps",
+        "40",
+        "--substeps",
+        "7",
+    ]));
+    assert_eq!(
+        (k["integrator"].as_str(), k["substeps"].as_f64()),
+        (Some("fixed"), Some(7.0))
+    );
+    let p = json_of(&run(&[
+        "swim",
+        "--creature",
+        creature,
+        "--steps",
+        "40",
+        "--physics",
+        "paper",
+    ]));
+    assert_eq!(
+        (p["integrator"].as_str(), p["substeps"].as_f64()),
+        (Some("paper"), Some(1.0))
+    );
+    assert_ne!(p["distance"], d["distance"]);
+    // follow and bench report it too.
+    let f = json_of(&run(&[
+        "follow",
+        "--creature",
+        creature,
+        "--path",
+        path,
+        "--steps",
+        "30",
+        "--substeps",
+        "3",
+    ]));
+    assert_eq!(f["substeps"].as_f64(), Some(3.0));
+    let b = json_of(&run(&[
+        "bench",
+        "--creature",
+        creature,
+        "--evals",
+        "1",
+        "--steps",
+        "20",
+        "--substeps",
+        "2",
+    ]));
+    assert_eq!(b["substeps"].as_f64(), Some(2.0));
+    assert!(b["micros_per_physics_step"].as_f64().unwrap() > 0.0);
+    // evolve and train record the physics in what they make.
+    let out = tmp("sub-evolve.json");
+    let e = json_of(&run(&[
+        "evolve",
+        "--seed",
+        "3",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--steps",
+        "20",
+        "--substeps",
+        "2",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert!(e["best_fitness"].is_number());
+    let g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(
+        g["provenance"]["settings"]["physics"]["integrator"],
+        "fixed"
+    );
+    assert!(g["provenance"]["made_by"]
+        .as_str()
+        .unwrap()
+        .ends_with("--steps 20 --substeps 2"));
+    let tout = tmp("sub-train.json");
+    json_of(&run(&[
+        "train",
+        "--creature",
+        creature,
+        "--path",
+        path,
+        "--seed",
+        "1",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--steps",
+        "20",
+        "--physics",
+        "paper",
+        "--quiet",
+        "--out",
+        tout.to_str().unwrap(),
+    ]));
+    let t: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&tout).unwrap()).unwrap();
+    assert_eq!(
+        t["provenance"]["stage2"]["settings"]["physics"]["integrator"],
+        "paper"
+    );
+    // Out of range or unknown: one line naming the flag.
+    assert_refused(
+        &run(&["swim", "--creature", creature, "--substeps", "0"]),
+        "--substeps",
+    );
+    assert_refused(
+        &run(&["swim", "--creature", creature, "--physics", "exact"]),
+        "--physics",
+    );
+    assert_refused(
+        &run(&[
+            "follow",
+            "--creature",
+            creature,
+            "--path",
+            path,
+            "--substeps",
+            "1001",
+        ]),
+        "--substeps",
+    );
+    assert_refused(
+        &run(&["swim", "--creature", creature, "--muscle-time", "2"]),
+        "--muscle-time",
+    );
+}
+
+#[test]
+fn swim_writes_the_poses_the_contract_describes() {
+    let creature = "../public/creatures/reference.json";
+    let poses = tmp("poses.jsonl");
+    let r = json_of(&run(&[
+        "swim",
+        "--creature",
+        creature,
+        "--steps",
+        "6",
+        "--poses",
+        poses.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&poses).unwrap();
+    let lines: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // The header, the start, then one line a step.
+    assert_eq!(lines.len(), 2 + 6);
+    let parts = r["body_parts"].as_u64().unwrap() as usize;
+    let parents = lines[0]["parents"].as_array().unwrap();
+    assert_eq!(parents.len(), parts);
+    assert_eq!(parents[0], -1);
+    assert_eq!(lines[0]["radii"].as_array().unwrap().len(), parts);
+    for (n, line) in lines[1..].iter().enumerate() {
+        assert_eq!(line["step"].as_u64(), Some(n as u64));
+        let ends = line["ends"].as_array().unwrap();
+        assert_eq!(ends.len(), parts);
+        assert!(ends.iter().all(|e| e.as_array().unwrap().len() == 6));
+    }
+    assert!(text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("{\"step\":0,\"ends\":"));
+    // The body moves.
+    assert_ne!(lines[1]["ends"], lines[7]["ends"]);
+}
+
+#[test]
+fn mjcf_writes_the_physics_step_as_its_timestep() {
+    let creature = "../public/creatures/reference.json";
+    let out = tmp("model.xml");
+    let j = json_of(&run(&[
+        "mjcf",
+        "--creature",
+        creature,
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    assert!(
+        (j["timestep"].as_f64().unwrap() - 0.001).abs() < 1e-9,
+        "{j}"
+    );
+    let xml = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        xml.contains("timestep=\"0.001"),
+        "{}",
+        &xml[..300.min(xml.len())]
+    );
+    let j = json_of(&run(&[
+        "mjcf",
+        "--creature",
+        creature,
+        "--out",
+        out.to_str().unwrap(),
+        "--substeps",
+        "5",
+    ]));
+    assert!((j["timestep"].as_f64().unwrap() - 0.01).abs() < 1e-9, "{j}");
+}
