@@ -30,9 +30,12 @@ export const CHROMIUM_ARGS = [
 
 /**
  * A headless chromium with a fresh profile (IndexedDB included) that lasts until
- * `close()`: resolves to `{ context, page, close }`.
+ * `close()`: resolves to `{ context, page, close }`. Service workers are blocked
+ * unless `serviceWorkers` is 'allow': a test that routes or blocks requests
+ * must see them, not the worker's cache (the offline tests allow it).
+ * `touch`: a phone (touch events, a mobile viewport).
  */
-export async function launch({ width = 960, height = 640 } = {}) {
+export async function launch({ width = 960, height = 640, serviceWorkers = 'block', touch = false } = {}) {
   const profile = mkdtempSync(join(tmpdir(), 'evoswim-chromium-'));
   let context;
   try {
@@ -40,6 +43,8 @@ export async function launch({ width = 960, height = 640 } = {}) {
       executablePath: chromiumPath(),
       headless: true,
       viewport: { width, height },
+      serviceWorkers,
+      ...(touch ? { hasTouch: true, isMobile: true, deviceScaleFactor: 2 } : {}),
       args: CHROMIUM_ARGS,
     });
   } catch (e) {

@@ -9,18 +9,20 @@ import { serve } from './server.mjs';
 import { DIST } from './paths.mjs';
 
 /**
- * Serves dist/ under /evoswim/ (with `headers` on every file), launches Chromium
- * at `width` × `height`, runs `prepare(browser, server)` (permissions, init
+ * Serves the test build (dist-test/, or `root`) under /evoswim/ (or `mount`; with
+ * `headers` on every file), launches Chromium at `width` × `height` (service
+ * workers blocked unless `serviceWorkers: 'allow'`; a phone with `touch`), runs
+ * `prepare(browser, server)` (permissions, init
  * scripts), then loads the page with `query`. The page's uncaught errors, and
  * unless `consoleErrors` is false its console errors (and with `failedRequests`
  * its failed requests), go into `problems`. Resolves to
  * `{ server, browser, context, page, watch(page), close() }`; `watch` does the
  * same for a page opened later.
  */
-export async function openPage({ width, height, query = '', headers, problems = [], consoleErrors = true, failedRequests = false, prepare } = {}) {
-  assert.ok(existsSync(join(DIST, 'index.html')), `${DIST}/index.html is missing: run \`npx vite build\` first`);
-  const server = await serve(DIST, '/evoswim/', { headers });
-  const browser = await launch({ width, height });
+export async function openPage({ width, height, query = '', headers, problems = [], consoleErrors = true, failedRequests = false, prepare, serviceWorkers, touch, root = DIST, mount = '/evoswim/' } = {}) {
+  assert.ok(existsSync(join(root, 'index.html')), `${root}/index.html is missing: run \`npx vite build --mode test\` first`);
+  const server = await serve(root, mount, { headers });
+  const browser = await launch({ width, height, serviceWorkers, touch });
   const watch = (page) => {
     page.on('pageerror', (err) => problems.push(`pageerror: ${err.message}`));
     if (consoleErrors) {
@@ -66,4 +68,10 @@ export function waiter(page, problems, { timeout: byDefault = 60_000, polling = 
       throw new Error(lines.join('\n'));
     }
   };
+}
+
+/** Opens "Advanced settings" (where the runs' settings are) if it is closed. */
+export async function openAdvanced(page) {
+  const details = page.getByTestId('advanced');
+  if (!(await details.evaluate((d) => d.open))) await details.locator('summary').click();
 }

@@ -23,11 +23,13 @@ const TYPES = {
  * `[status, path]` and `block` makes paths that match answer 404 (to test a
  * file that fails to load where the browser's routing does not reach, such as
  * a worker started by a worker). `headers` go with every file served (e.g. a
- * Content-Security-Policy).
+ * Content-Security-Policy). `setOffline(true)` drops every connection, as a
+ * network gone; `setRoot(dir)` serves a new version of the site.
  */
 export function serve(root, mount = '/evoswim/', { headers = {} } = {}) {
   const requests = [];
   let blocked = null;
+  let offline = false;
   const server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
     const reply = (status, body = '') => {
@@ -35,6 +37,12 @@ export function serve(root, mount = '/evoswim/', { headers = {} } = {}) {
       res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8' });
       res.end(body);
     };
+    if (offline) {
+      // As a dropped network: the connection closes with no answer.
+      requests.push([0, path]);
+      req.socket.destroy();
+      return;
+    }
     if (blocked?.test(path)) return reply(404, 'blocked by the test');
     if (path === mount.slice(0, -1)) {
       requests.push([301, path]);
@@ -44,9 +52,10 @@ export function serve(root, mount = '/evoswim/', { headers = {} } = {}) {
     }
     if (!path.startsWith(mount)) return reply(404, 'not under the mount point');
     let rel = path.slice(mount.length);
+    const base = root;
     if (rel === '' || rel.endsWith('/')) rel += 'index.html';
-    const file = normalize(join(root, rel));
-    if (file !== root && !file.startsWith(root.endsWith(sep) ? root : root + sep)) return reply(403, 'outside the root');
+    const file = normalize(join(base, rel));
+    if (file !== base && !file.startsWith(base.endsWith(sep) ? base : base + sep)) return reply(403, 'outside the root');
     let st;
     try {
       st = statSync(file);
@@ -72,6 +81,14 @@ export function serve(root, mount = '/evoswim/', { headers = {} } = {}) {
         requests,
         block: (re) => {
           blocked = re;
+        },
+        /** Every request from now on fails as with no network (true), or is served again (false). */
+        setOffline: (off) => {
+          offline = off;
+        },
+        /** Serves another directory from now on (a new version of the site). */
+        setRoot: (dir) => {
+          root = dir;
         },
         close: () =>
           new Promise((done) => {

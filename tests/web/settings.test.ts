@@ -39,8 +39,11 @@ describe('the page’s stage-1 settings', () => {
     expect(settingsFromQuery('').settings).toEqual(DEFAULT_SETTINGS);
   });
 
-  it('start one worker per core, at least one, unless told otherwise', () => {
-    expect(workerCount(null, 2)).toBe(2);
+  it('start one worker per core less one (the page keeps a core), at least one, unless told otherwise', () => {
+    // One core is left for the page.
+    expect(workerCount(null, 2)).toBe(1);
+    expect(workerCount(null, 4)).toBe(3);
+    expect(workerCount(null, 1)).toBe(1);
     expect(workerCount(null, 0)).toBe(1);
     expect(workerCount(null, undefined)).toBe(1);
     expect(workerCount(null, 128)).toBe(MAX_PAGE_WORKERS);

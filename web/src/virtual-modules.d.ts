@@ -1,3 +1,4 @@
+/// <reference types="vite-plugin-pwa/client" />
 // Modules the build makes (vite plugins in web/build/).
 
 /** One validating function per schema in public/schema/, compiled at build time (web/build/schema-validators.ts). */

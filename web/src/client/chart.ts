@@ -20,6 +20,7 @@ export class FitnessChart {
   readonly #container: HTMLElement;
   readonly #observer: ResizeObserver | null;
   #points = 0;
+  #drawScheduled: number | null = null;
   #history: readonly HistoryPoint[] = [];
   /** Figure 11 (left): the chart's data as CSV, one row a generation. */
   readonly #csv: { refresh(): void };
@@ -58,12 +59,19 @@ export class FitnessChart {
     this.#points = history.length;
     this.#history = [...history];
     this.#csv.refresh();
-    this.#plot.setData([history.map((h) => h.generation), history.map((h) => h.best), history.map((h) => h.mean)]);
+    // Drawn at the next animation frame, once however many generations came meanwhile.
+    this.#drawScheduled ??= requestAnimationFrame(() => this.#draw());
   }
 
   dispose(): void {
     this.#observer?.disconnect();
     this.#plot.destroy();
+  }
+
+  #draw(): void {
+    this.#drawScheduled = null;
+    const history = this.#history;
+    this.#plot.setData([history.map((h) => h.generation), history.map((h) => h.best), history.map((h) => h.mean)]);
   }
 
   #width(): number {

@@ -1,24 +1,39 @@
-// The evolution panel: settings, Evolve / Pause, the figures, the progress bar
-// and the chart, talking to the coordinator worker (worker/evolve.worker.ts).
-// Every snapshot the coordinator sends (each generation, a pause, the end) is
-// saved to IndexedDB, so a reload offers to resume; the best creature so far is
-// handed to the page to swim in the scene.
+// Step 1's panel: Evolve / Pause, watch mode, the figures, the progress bar,
+// the chart and the generation slider, talking to the coordinator worker
+// (worker/evolve.worker.ts). Every snapshot the coordinator sends (each
+// generation, a pause, the end) is saved to IndexedDB while this tab owns the
+// saved runs, so a reload offers to resume. The run's champions are handed to
+// the scene (show.ts) while it shows the run: in watch mode each generation's
+// champion swims a full cycle before the next generation is evaluated (watch.ts),
+// otherwise a better one replaces the last at most every few seconds. After a
+// run (or paused) the slider replays the champion of any generation.
 import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromCoordinator, type ToCoordinator, type PoolFault, type MemoryFigures } from '../shared/protocol';
 import { FitnessChart } from './chart';
+import { ChampionRecord } from './champions';
+import type { ErrorSink } from './error-bar';
+import type { RunOwnership } from './ownership';
 import { startPageWorker } from './page-worker';
+import { RunSaver, type Saving } from './saver';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
-import { LatestWriter, RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type RunStore, type SavedRun } from './store';
+import type { ShowController } from './show';
+import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type SavedRun } from './store';
+import { WatchPacer, watchSteps } from './watch';
 import { element, fmt } from './dom';
 
 export interface PanelHost {
-  /** One line in the page's error element ('' hides it). */
-  showError(message: string): void;
-  /** Swim this genome in the scene, with a note on what it is. */
-  showChampion(genome: string, note: string): void;
+  errors: ErrorSink;
+  /** What the scene shows, and the way to change it. */
+  show: ShowController;
+  /** Hears of every frame of the scene: the steps it advanced (watch mode counts them). */
+  onStepped(listener: (steps: number) => void): void;
+  /** Which tab keeps the saved runs. */
+  ownership: RunOwnership;
   /** The `workers` figure. */
   setWorkers(n: number): void;
   /** The settings panel's part of a new run's settings (rates, ranges, drag form; gui.ts). */
   extraSettings?(): Partial<EvolveSettings>;
+  /** Simulated seconds per step of the scene. */
+  dt: number;
 }
 
 /** What the tests and the benchmark read (`window.__evoswim.evolution()`). */
@@ -34,6 +49,8 @@ export interface EvolutionView {
   seconds: number;
   /** What IndexedDB holds of this run: the generation and phase of the last write, or null. */
   saved: { generation: number; phase: EvolvePhase } | null;
+  /** Whether this tab saves its run, and if not why. */
+  saving: Saving;
   /** Generations drawn on the chart. */
   chartPoints: number;
   /** A saved unfinished run is on offer. */
@@ -44,9 +61,17 @@ export interface EvolutionView {
   memory: MemoryFigures | null;
   /** The best genome so far (JSON with provenance), or null. */
   champion: string | null;
+  /** Watch mode is on. */
+  watch: boolean;
+  /** In watch mode: the generation whose champion is being shown before the run goes on, or null. */
+  watching: number | null;
+  /** Generations with a champion to replay, and the one the slider shows (null: none chosen). */
+  replay: { generations: number; first: number | null; shown: number | null; enabled: boolean };
+  /** The scene shows this run's champions. */
+  shown: boolean;
 }
 
-/** A new best creature replaces the one swimming at most this often while a run goes on. */
+/** A new best creature replaces the one swimming at most this often while a run goes on (watch mode off). */
 const CHAMPION_EVERY_MS = 4000;
 
 /** The page's settings from the settings JSON of a run (the core's, with every field). */
@@ -61,6 +86,16 @@ function pageSettings(settingsJson: string): EvolveSettings {
   };
 }
 
+/** The generation a champion genome says it came from, or null. */
+function bornIn(genome: string): number | null {
+  try {
+    const g = (JSON.parse(genome) as { provenance?: { generation?: unknown } }).provenance?.generation;
+    return typeof g === 'number' ? g : null;
+  } catch {
+    return null;
+  }
+}
+
 export class EvolvePanel {
   readonly #host: PanelHost;
   readonly #ui = {
@@ -71,6 +106,7 @@ export class EvolvePanel {
     generations: element<HTMLInputElement>('evolve-generations'),
     steps: element<HTMLInputElement>('evolve-steps'),
     phaseShift: element<HTMLInputElement>('evolve-phase-shift'),
+    watch: element<HTMLInputElement>('evolve-watch'),
     start: element<HTMLButtonElement>('evolve-start'),
     pause: element<HTMLButtonElement>('evolve-pause'),
     saved: element<HTMLDivElement>('evolve-saved'),
@@ -83,20 +119,28 @@ export class EvolvePanel {
     progress: element<HTMLProgressElement>('evolve-progress'),
     progressText: element('evolve-progress-text'),
     chart: element('fitness-chart'),
+    chartBox: element('evolve-chart-box'),
     status: element('evolve-status'),
+    showRunBox: element('evolve-show-run-box'),
+    showRun: element<HTMLButtonElement>('evolve-show-run'),
+    replayBox: element('evolve-replay-box'),
+    replay: element<HTMLInputElement>('evolve-replay'),
+    replayValue: element('evolve-replay-value'),
   };
   readonly #chart: FitnessChart;
   readonly #workers: number;
+  readonly #saver: RunSaver<SavedRun>;
+  readonly #pacer: WatchPacer;
+  readonly #record = new ChampionRecord();
   #coordinator: Worker | null = null;
-  #store: RunStore | null = null;
-  /** Writes only the newest record to IndexedDB, so writes never pile up. */
-  #writer: LatestWriter<SavedRun> | null = null;
-  /** The champion last handed to the scene, when, and one waiting for its turn. */
+  /** The champion last handed to the scene, when, and one waiting for its turn (watch mode off). */
   #championShownAt = -Infinity;
   #championWaiting: { genome: string; note: string } | null = null;
   #championTimer: ReturnType<typeof setTimeout> | null = null;
+  /** The champion the scene shows of this run (so an unchanged one swims on). */
+  #championShown: string | null = null;
   #offered: SavedRun | null = null;
-  #view: EvolutionView;
+  #view: Omit<EvolutionView, 'saving' | 'watch' | 'watching' | 'replay' | 'shown'>;
   #history: HistoryPoint[] = [];
   #champion: string | null = null;
   #settings: EvolveSettings = DEFAULT_SETTINGS;
@@ -105,14 +149,20 @@ export class EvolvePanel {
   #initialised = false;
   /** Resume was pressed: the offer waits for the coordinator's answer. */
   #resuming = false;
+  /** Pause was pressed and the coordinator has not yet said it is pausing: the button answers at once. */
+  #pauseAsked = false;
+  /** The generation the slider shows, or null. */
+  #replayed: number | null = null;
   readonly #query: URLSearchParams;
 
   constructor(host: PanelHost) {
     this.#host = host;
     this.#query = new URLSearchParams(location.search);
     const query = settingsFromQuery(location.search);
-    if (query.errors.length) host.showError(query.errors.join('; '));
+    if (query.errors.length) host.errors.show('url', query.errors.join('; '));
     this.#workers = workerCount(query.workers, navigator.hardwareConcurrency);
+    const watch = this.#query.get('watch');
+    if (watch !== null) this.#ui.watch.checked = !/^(0|false|off|no)$/i.test(watch);
     this.#fill(query.settings);
     this.#view = {
       phase: 'idle',
@@ -130,51 +180,99 @@ export class EvolvePanel {
       champion: null,
     };
     host.setWorkers(this.#workers);
+    this.#saver = new RunSaver<SavedRun>('run', host.ownership, host.errors, () => {}, () => this.#render());
+    this.#pacer = new WatchPacer((generation) => {
+      this.#send({ type: 'evolve-watched', generation });
+      this.#render();
+    });
+    host.onStepped((steps) => {
+      if (host.show.showsRun('evolve')) this.#pacer.stepped(steps);
+    });
+    host.show.onChange(() => {
+      // Nobody watches the run while the scene shows something else: it need not wait.
+      if (!host.show.showsRun('evolve')) this.#pacer.release();
+      this.#render();
+    });
     this.#chart = new FitnessChart(this.#ui.chart);
-    this.#ui.form.addEventListener('submit', (event) => {
+    const ui = this.#ui;
+    ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
       this.#start();
     });
-    this.#ui.pause.addEventListener('click', () => this.#togglePause());
-    this.#ui.resume.addEventListener('click', () => this.#resume());
-    this.#ui.discard.addEventListener('click', () => void this.#discard());
+    ui.pause.addEventListener('click', () => this.#togglePause());
+    ui.resume.addEventListener('click', () => this.#resume());
+    ui.discard.addEventListener('click', () => void this.#discard());
+    ui.watch.addEventListener('change', () => {
+      if (!ui.watch.checked) this.#pacer.release();
+      if (this.#coordinator) this.#send({ type: 'evolve-watch', watch: ui.watch.checked });
+      this.#render();
+    });
+    ui.showRun.addEventListener('click', () => this.#showRun());
+    ui.replay.addEventListener('input', () => this.#replay(Number(ui.replay.value)));
+    host.ownership.onChange((state) => {
+      if (state === 'owner') void this.#takeOver();
+    });
     this.#render();
   }
 
-  /** Opens IndexedDB and offers a saved run; the panel works (without saving) if that fails. */
+  /** Opens IndexedDB and offers a saved run, if this tab owns the saved runs; the panel works (without saving) if that fails. */
   async init(): Promise<void> {
-    try {
-      this.#store = await openRunStore();
-    } catch (e) {
-      this.#host.showError(`Runs will not be saved: IndexedDB is not available (${errorText(e)})`);
-      this.#ready();
-      return;
-    }
-    this.#writer = new LatestWriter(this.#store, (e) => this.#host.showError(`Could not save the run: ${errorText(e)}`));
-    let record: unknown;
-    try {
-      record = await this.#store.load();
-    } catch (e) {
-      this.#host.showError(`Could not read the saved run: ${errorText(e)}`);
-      this.#ready();
-      return;
-    }
-    if (record !== undefined && this.#view.phase === 'idle') {
-      try {
-        this.#offer(parseSavedRun(record));
-        // The URL's settings still win in the form.
-        if (this.#query.size > 0) this.#fill(this.#withQuery(this.#settings));
-      } catch (e) {
-        this.#host.showError(`The saved run in this browser is unreadable and was discarded (${errorText(e)})`);
-        await this.#store.clear().catch(() => {});
-      }
-    }
+    const owner = (await this.#host.ownership.ready()) === 'owner';
+    if (owner) await this.#open();
     this.#ready();
   }
 
   view(): EvolutionView {
     const end = this.#endedAt ?? performance.now();
-    return { ...this.#view, seconds: this.#startedAt ? (end - this.#startedAt) / 1000 : 0, chartPoints: this.#chart.points, resumable: this.#offered !== null && !this.#offered.done, history: [...this.#history], champion: this.#champion };
+    return {
+      ...this.#view,
+      seconds: this.#startedAt ? (end - this.#startedAt) / 1000 : 0,
+      chartPoints: this.#chart.points,
+      resumable: this.#offered !== null && !this.#offered.done,
+      history: [...this.#history],
+      champion: this.#champion,
+      saving: this.#saver.saving,
+      watch: this.#ui.watch.checked,
+      watching: this.#pacer.waiting,
+      replay: { generations: this.#record.generations, first: this.#record.first, shown: this.#replayed, enabled: !this.#ui.replay.disabled && !this.#ui.replayBox.hidden },
+      shown: this.#host.show.showsRun('evolve'),
+    };
+  }
+
+  /** This tab has just become the keeper of the saved runs (the other tab closed). */
+  async #takeOver(): Promise<void> {
+    await this.#open();
+    this.#render();
+  }
+
+  /** Opens the store and, while nothing runs here, offers its run. */
+  async #open(): Promise<void> {
+    let store;
+    try {
+      store = await openRunStore();
+    } catch (e) {
+      this.#host.errors.show('storage', `Runs will not be saved: IndexedDB is not available (${errorText(e)})`);
+      this.#saver.attach(null);
+      return;
+    }
+    this.#saver.attach(store);
+    if (this.#view.phase !== 'idle') return; // this tab's own run is saved from now on
+    let record: unknown;
+    try {
+      record = await store.load();
+    } catch (e) {
+      this.#host.errors.show('storage', `Could not read the saved run: ${errorText(e)}`);
+      return;
+    }
+    if (record === undefined || this.#view.phase !== 'idle') return;
+    try {
+      this.#offer(parseSavedRun(record));
+      // The URL's settings still win in the form.
+      if (this.#query.size > 0) this.#fill(this.#withQuery(this.#settings));
+    } catch (e) {
+      this.#host.errors.show('storage', `The saved run in this browser is unreadable and was discarded (${errorText(e)})`);
+      await store.clear().catch(() => {});
+    }
   }
 
   /** `base` with the settings the URL names (the URL wins over a saved run's). */
@@ -207,12 +305,14 @@ export class EvolvePanel {
     this.#view.best = run.best;
     this.#view.evaluations = this.#history.reduce((n, h) => n + h.evaluated, 0);
     this.#view.saved = { generation: run.generation, phase: run.done ? 'done' : 'paused' };
+    this.#champion = run.champion;
+    this.#record.load(run.champions, run.generation);
     this.#ui.savedNote.textContent = run.done
       ? `A finished run of ${run.generations} generations (seed ${run.settings.seed}), saved in this browser.`
       : `A run saved in this browser at generation ${run.generation} of ${run.generations} (seed ${run.settings.seed}, population ${run.settings.population}).`;
     this.#ui.resume.hidden = run.done;
     this.#ui.saved.hidden = false;
-    this.#showChampion(run.champion, run.best, run.done ? 'finished run' : 'saved run');
+    if (run.champion !== null) this.#host.show.swimFirst(run.champion, this.#championNote(run.champion, run.best, run.done ? 'finished run' : 'saved run'), { kind: 'checked' });
     this.#render();
   }
 
@@ -231,7 +331,7 @@ export class EvolvePanel {
         phase_shift: this.#ui.phaseShift.checked,
       });
     } catch (e) {
-      this.#host.showError(`Settings: ${errorText(e)}`);
+      this.#host.errors.show('evolve', `Settings: ${errorText(e)}`);
       return null;
     }
   }
@@ -240,25 +340,31 @@ export class EvolvePanel {
     if (this.#view.phase === 'running' || this.#view.phase === 'pausing') return;
     const settings = this.#readSettings();
     if (!settings) return;
-    this.#host.showError('');
+    this.#host.errors.clear('evolve');
     this.#hideOffer();
     this.#settings = settings;
     this.#reset(settings.generations);
     this.#startedAt = performance.now();
-    this.#send({ type: 'evolve-start', settings: { ...settings, ...this.#host.extraSettings?.() }, workers: this.#workers });
+    this.#host.show.runStarted('evolve', null, 'Evolving: the first generation is being evaluated…');
+    this.#send({ type: 'evolve-start', settings: { ...settings, ...this.#host.extraSettings?.() }, workers: this.#workers, watch: this.#ui.watch.checked });
   }
 
   #resume(): void {
     const run = this.#offered;
     if (!run || run.done) return;
-    this.#host.showError('');
+    this.#host.errors.clear('evolve');
     this.#settings = run.settings;
     this.#startedAt = performance.now();
     this.#endedAt = null;
     this.#resuming = true;
+    this.#replayed = null;
+    this.#pacer.reset();
+    this.#championShown = null;
+    this.#host.show.runStarted('evolve', run.champion, run.champion ? this.#championNote(run.champion, run.best, 'resuming') : `Resuming at generation ${run.generation}…`);
+    this.#championShown = run.champion;
     this.#render();
     this.#ui.status.textContent = `Resuming at generation ${run.generation}…`;
-    this.#send({ type: 'evolve-resume', state: run.state, workers: this.#workers });
+    this.#send({ type: 'evolve-resume', state: run.state, workers: this.#workers, watch: this.#ui.watch.checked });
   }
 
   async #discard(): Promise<void> {
@@ -268,9 +374,9 @@ export class EvolvePanel {
     this.#view.saved = null;
     this.#render();
     try {
-      await this.#writer?.clear();
+      await this.#saver.clear();
     } catch (e) {
-      this.#host.showError(`Could not discard the saved run: ${errorText(e)}`);
+      this.#host.errors.show('storage', `Could not discard the saved run: ${errorText(e)}`);
     }
   }
 
@@ -278,9 +384,14 @@ export class EvolvePanel {
     this.#history = [];
     this.#chart.setHistory([]);
     this.#champion = null;
+    this.#championShown = null;
     this.#championWaiting = null;
     if (this.#championTimer !== null) clearTimeout(this.#championTimer);
     this.#championTimer = null;
+    this.#record.clear();
+    this.#replayed = null;
+    this.#pacer.reset();
+    this.#pauseAsked = false;
     this.#startedAt = 0;
     this.#endedAt = null;
     Object.assign(this.#view, { generation: 0, generations, best: null, evaluations: 0, saved: null });
@@ -291,8 +402,15 @@ export class EvolvePanel {
 
   #togglePause(): void {
     const phase = this.#view.phase;
-    if (phase === 'running') this.#send({ type: 'evolve-pause' });
-    else if (phase === 'paused' || phase === 'pausing') this.#send({ type: 'evolve-continue' });
+    if (phase === 'running' && !this.#pauseAsked) {
+      // The button answers now; the coordinator pauses once the evaluations in flight are back.
+      this.#pauseAsked = true;
+      this.#send({ type: 'evolve-pause' });
+    } else if (phase === 'paused' || phase === 'pausing' || this.#pauseAsked) {
+      this.#pauseAsked = false;
+      this.#send({ type: 'evolve-continue' });
+    }
+    this.#render();
   }
 
   /** A test's hook: pool worker `worker` dies or hangs on its next batch. */
@@ -309,13 +427,14 @@ export class EvolvePanel {
     const worker = startPageWorker<FromCoordinator>(
       'evolution',
       () => new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' }),
-      (message) => this.#host.showError(message),
+      (message) => this.#host.errors.show('evolve', message),
       (msg) => this.#onMessage(msg),
       () => {
         // A new one is made on the next Evolve or Resume.
         this.#coordinator = null;
         this.#view.phase = 'idle';
         this.#resuming = false;
+        this.#pauseAsked = false;
         this.#render();
       },
     );
@@ -328,6 +447,7 @@ export class EvolvePanel {
       case 'evolve-snapshot': {
         if (this.#offered) this.#hideOffer(); // a resumed run is this page's now
         this.#resuming = false;
+        if (msg.phase !== 'running') this.#pauseAsked = false;
         this.#view.phase = msg.phase;
         this.#view.generation = msg.generation;
         this.#view.generations = msg.generations;
@@ -339,27 +459,36 @@ export class EvolvePanel {
         const best = msg.championEvaluation ? (JSON.parse(msg.championEvaluation) as { fitness: number }).fitness : null;
         this.#view.best = best;
         this.#progress(msg.evaluated, msg.toEvaluate);
-        this.#showChampion(msg.champion, best, msg.phase === 'done' ? 'finished run' : 'evolving');
-        // Paused or done: the best one swims now.
-        if (msg.phase === 'paused' || msg.phase === 'done') this.#championNow();
+        if (msg.generation > 0) this.#record.record(msg.generation - 1, msg.champion);
+        this.#champion = msg.champion;
+        this.#newChampion(msg.generation - 1, msg.champion, best, msg.phase);
         if (msg.phase === 'done' && this.#endedAt === null) this.#endedAt = performance.now();
-        this.#save(msg.phase, {
-          format: RUN_FORMAT,
-          version: RUN_VERSION,
-          settings: pageSettings(msg.settings),
-          state: msg.state,
-          generation: msg.generation,
-          generations: msg.generations,
-          done: msg.phase === 'done',
-          history: msg.history,
-          champion: msg.champion,
-          best,
-          savedAt: new Date().toISOString(),
-        });
+        if (msg.phase === 'done') this.#host.show.runEnded('evolve', msg.generation - 1);
+        this.#saver.write(
+          {
+            format: RUN_FORMAT,
+            version: RUN_VERSION,
+            settings: pageSettings(msg.settings),
+            state: msg.state,
+            generation: msg.generation,
+            generations: msg.generations,
+            done: msg.phase === 'done',
+            history: msg.history,
+            champion: msg.champion,
+            best,
+            champions: this.#record.toJSON(),
+            savedAt: new Date().toISOString(),
+          },
+          () => {
+            this.#view.saved = { generation: msg.generation, phase: msg.phase };
+            this.#render();
+          },
+        );
         this.#render();
         return;
       }
       case 'evolve-progress':
+        if (msg.phase !== 'running') this.#pauseAsked = false;
         this.#view.phase = msg.phase;
         this.#view.generation = msg.generation;
         this.#view.workers = msg.workers;
@@ -370,7 +499,7 @@ export class EvolvePanel {
         this.#view.workers = msg.workers;
         if (msg.during === 'resume') this.#resuming = false;
         const what = msg.during === 'resume' ? 'Could not resume the saved run' : msg.during === 'start' ? 'Could not start evolution' : 'Evolution';
-        this.#host.showError(`${what}: ${msg.message}`);
+        this.#host.errors.show('evolve', `${what}: ${msg.message}`);
         this.#render();
         return;
       }
@@ -385,22 +514,45 @@ export class EvolvePanel {
     this.#ui.progressText.textContent = `${evaluated} / ${toEvaluate}`;
   }
 
-  #showChampion(genome: string | null, best: number | null, what: string): void {
-    if (genome === null || genome === this.#champion) return;
-    this.#champion = genome;
-    let generation = '?';
-    try {
-      generation = String((JSON.parse(genome) as { provenance?: { generation?: number } }).provenance?.generation ?? '?');
-    } catch {
-      // the note just lacks the generation
+  #championNote(genome: string, best: number | null, what: string): string {
+    const g = bornIn(genome);
+    return `Best so far (${what}): from generation ${g ?? '?'}, fitness ${fmt(best, 3)}.`;
+  }
+
+  /** The champion after generation `generation` (0-based; -1: none ended yet) arrived with a snapshot. */
+  #newChampion(generation: number, genome: string | null, best: number | null, phase: EvolvePhase): void {
+    const show = this.#host.show;
+    const watching = this.#ui.watch.checked && phase === 'running' && generation >= 0;
+    if (genome === null) return;
+    const what = phase === 'done' ? 'finished run' : phase === 'paused' ? 'paused' : `generation ${generation}`;
+    const note = this.#championNote(genome, best, what);
+    if (watching) {
+      if (show.showsRun('evolve')) {
+        if (genome !== this.#championShown) {
+          this.#championShown = genome;
+          show.runChampion('evolve', genome, note);
+        } else {
+          show.runNote('evolve', `${note} (unchanged)`);
+        }
+        this.#pacer.wait(generation, watchSteps(genome, this.#host.dt));
+      } else {
+        this.#send({ type: 'evolve-watched', generation }); // nobody watches: go on
+      }
+      return;
     }
-    this.#championWaiting = { genome, note: `Best so far (${what}): from generation ${generation}, fitness ${fmt(best, 3)}.` };
+    if (genome === this.#championShown && phase === 'running') return;
+    this.#championWaiting = { genome, note };
+    // Paused or done: the best one swims now.
+    if (phase !== 'running') {
+      this.#championNow();
+      return;
+    }
     const wait = this.#championShownAt + CHAMPION_EVERY_MS - performance.now();
     if (wait <= 0) this.#championNow();
     else this.#championTimer ??= setTimeout(() => this.#championNow(), wait);
   }
 
-  /** Hands the waiting champion to the scene. */
+  /** Hands the waiting champion to the scene (if it shows the run). */
   #championNow(): void {
     if (this.#championTimer !== null) clearTimeout(this.#championTimer);
     this.#championTimer = null;
@@ -408,14 +560,29 @@ export class EvolvePanel {
     if (!c) return;
     this.#championWaiting = null;
     this.#championShownAt = performance.now();
-    this.#host.showChampion(c.genome, c.note);
+    if (c.genome === this.#championShown) {
+      this.#host.show.runNote('evolve', c.note);
+      return;
+    }
+    if (this.#host.show.runChampion('evolve', c.genome, c.note)) this.#championShown = c.genome;
   }
 
-  #save(phase: EvolvePhase, run: SavedRun): void {
-    this.#writer?.write(run, () => {
-      this.#view.saved = { generation: run.generation, phase };
-      this.#render();
-    });
+  /** "Show the run's champion": the scene goes back to the run. */
+  #showRun(): void {
+    const c = this.#champion;
+    this.#championShown = c;
+    this.#host.show.runStarted('evolve', c, c ? this.#championNote(c, this.#view.best, 'evolving') : 'Evolving…');
+    this.#render();
+  }
+
+  /** The slider: the champion after generation `g` swims. */
+  #replay(g: number): void {
+    const e = this.#record.at(g);
+    if (!e) return;
+    this.#replayed = g;
+    const from = e.from === g ? '' : ` (champion since generation ${e.from})`;
+    this.#host.show.champion(e.genome, `The champion after generation ${g}${from}, replayed.`, g);
+    this.#render();
   }
 
   #render(): void {
@@ -431,28 +598,51 @@ export class EvolvePanel {
     ui.start.disabled = active || !this.#initialised || this.#resuming;
     const pausable = v.phase === 'running' || v.phase === 'pausing' || v.phase === 'paused';
     ui.pause.disabled = !pausable;
-    const held = v.phase === 'pausing' || v.phase === 'paused';
-    ui.pause.textContent = held ? 'Continue evolution' : 'Pause evolution';
+    const held = v.phase === 'pausing' || v.phase === 'paused' || this.#pauseAsked;
+    const label = held ? 'Continue evolution' : 'Pause evolution';
+    if (ui.pause.textContent !== label) ui.pause.textContent = label;
     ui.pause.setAttribute('aria-pressed', String(held));
-    ui.resume.disabled = active || this.#resuming;
-    ui.discard.disabled = this.#resuming;
-    ui.status.textContent = this.#statusText();
+    ui.resume.disabled = active || this.#resuming || !this.#host.ownership.owner;
+    ui.discard.disabled = this.#resuming || !this.#host.ownership.owner;
+    ui.chartBox.hidden = this.#history.length === 0;
+    // A run under way that the scene does not show: offer to show it.
+    ui.showRunBox.hidden = !(active && !this.#host.show.showsRun('evolve') && this.#champion !== null);
+    // The slider: after a run, or while paused.
+    const n = this.#record.generations;
+    const replayable = n > 0 && !active;
+    ui.replayBox.hidden = !replayable;
+    ui.replay.disabled = !replayable;
+    if (replayable) {
+      ui.replay.min = String(this.#record.first ?? 0);
+      ui.replay.max = String(n - 1);
+      const value = this.#replayed ?? n - 1;
+      if (ui.replay.value !== String(value)) ui.replay.value = String(value);
+      ui.replayValue.textContent = String(value);
+      ui.replay.setAttribute('aria-valuetext', `generation ${value} of ${n - 1}`);
+    }
+    const status = this.#statusText();
+    if (ui.status.textContent !== status) ui.status.textContent = status;
   }
 
   #statusText(): string {
     const v = this.#view;
     const saved = v.saved ? ` Saved at generation ${v.saved.generation}.` : '';
+    const notSaved = v.phase === 'idle' ? '' : this.#saver.note();
+    const elsewhere = this.#host.show.showsRun('evolve') ? '' : ' The scene shows another creature.';
     switch (v.phase) {
       case 'idle':
-        return this.#offered ? '' : `Press Evolve to run ${v.generations} generations in ${v.workers} worker${v.workers === 1 ? '' : 's'}.`;
+        if (this.#offered) return '';
+        return `Press Evolve to run ${v.generations} generations in ${v.workers} worker${v.workers === 1 ? '' : 's'}.${this.#host.ownership.state === 'elsewhere' ? ' Another evoswim tab keeps the saved runs: runs here are not saved.' : ''}`;
       case 'running':
-        return `Evaluating generation ${v.generation} (${v.generation} of ${v.generations} done).${saved}`;
+        if (this.#pauseAsked) return 'Pausing: waiting for the evaluations in flight…';
+        if (this.#pacer.waiting !== null) return `Watching generation ${this.#pacer.waiting}'s champion before generation ${v.generation} is evaluated (${v.generation} of ${v.generations} done).${saved}${notSaved}`;
+        return `Evaluating generation ${v.generation} (${v.generation} of ${v.generations} done).${saved}${notSaved}${elsewhere}`;
       case 'pausing':
         return 'Pausing: waiting for the evaluations in flight…';
       case 'paused':
-        return `Paused at generation ${v.generation} of ${v.generations}.${saved}`;
+        return `Paused at generation ${v.generation} of ${v.generations}.${saved}${notSaved}`;
       case 'done':
-        return `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}.${saved}`;
+        return `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}.${saved}${notSaved}${this.#record.generations > 0 ? ' Move the slider to replay any generation’s champion.' : ''}`;
       default:
         return assertNever(v.phase);
     }

@@ -1,278 +1,81 @@
-// "How it works": the explain panel for a classroom. What each stage does, every
-// equation of the paper in plain words with the symbols the page uses (plain
-// HTML, no network), where evoswim departs from the paper and why
-// (docs/model.md has the measurements), and what to try next with the page's
-// controls. A disclosure: the header button (`explain-toggle`, aria-expanded)
-// opens and closes the panel over the scene; Escape or "Close" closes it and
-// gives the focus back to the button.
+// "How it works": the explain panel. Students first: a short page of what you
+// see, the two steps in plain words and what to try next, for a 15-year-old to
+// read. Then, folded under "For teachers: the model", every equation of the
+// paper with the page's symbols and where evoswim departs from it
+// (explain-teachers.ts, one entry a section). A disclosure: the header button
+// (`explain-toggle`, aria-expanded) opens and closes the panel over the scene;
+// Escape or "Close" closes it and gives the focus back to the button.
+import { TEACHER_SECTIONS } from './explain-teachers';
 
-/** The panel's text. Equation numbers are the paper's; "Table 1" is its table of values. */
-export const EXPLAIN_HTML = `
+/** The students' page: short sentences, no equations. */
+const STUDENT_HTML = `
 <div class="explain-head">
   <h2 id="explain-title" tabindex="-1">How evoswim works</h2>
   <button type="button" class="explain-close" data-testid="explain-close">Close</button>
 </div>
 <p class="lead">
-  evoswim follows a two-step method for making swimming creatures (after Karl Sims, 1994).
-  <strong>Stage 1</strong> evolves a body and the rhythm of its joints until it swims straight and fast.
-  <strong>Stage 2</strong> keeps that body and rhythm and trains a small neural network, the <em>brain</em>,
-  that speeds up, slows down and shifts each joint's rhythm so that the creature follows a path you draw.
-  Both stages use a genetic algorithm: make many candidates, score each by simulating it, keep and breed the best.
+  The creatures in the water were not designed by anyone. A computer made them up at random and then kept the best
+  swimmers, again and again, the way living things change over many generations. You can watch it happen.
 </p>
-<nav aria-label="Contents of this panel">
-  <ol>
-    <li><a href="#explain-body">Genes to body (Figure 3)</a></li>
-    <li><a href="#explain-controllers">Joints: controllers and motors (equation 1)</a></li>
-    <li><a href="#explain-water">Water (equations 2 to 9)</a></li>
-    <li><a href="#explain-stage1">Stage 1: fitness and the genetic algorithm (equation 10)</a></li>
-    <li><a href="#explain-stage2">Stage 2: the brain and the path (equations 11 to 13)</a></li>
-    <li><a href="#explain-departures">Where evoswim departs from the paper, and why</a></li>
-    <li><a href="#explain-try">What to try next</a></li>
-  </ol>
-</nav>
 
-<section id="explain-body" aria-labelledby="explain-body-h">
-  <h3 id="explain-body-h">1. Genes to body (the genotype and Figure 3)</h3>
-  <p>
-    A creature's genes are a small directed graph. Each <em>node</em> describes one kind of body part: a capsule
-    (a cylinder of length <var>L</var> and radius <var>R</var> with a half-sphere on each end), the joint that holds it to
-    its parent (1 to 3 degrees of freedom, DOF), and one controller per DOF. Each <em>edge</em> says where a child part
-    grows on its parent and how it is turned. An edge may point back to its own node, so one gene can grow a chain of
-    similar parts; each node has a recursion limit.
-  </p>
-  <p>Growing a child through an edge follows Figure 3's joining sequence:</p>
-  <ol>
-    <li>put the child's start point at <var>L</var><sub>percent</sub> of the way along the parent's axis (0 = its start, 1 = its end);</li>
-    <li>turn the child about the parent's axis by <var>θ</var>;</li>
-    <li>turn it about its own <var>y</var> axis by <var>φ</var> (<var>φ</var> = 0 carries straight on, <var>φ</var> = π/2 sticks out sideways);</li>
-    <li>turn it about its own axis by <var>δ</var>.</li>
-  </ol>
-  <p>
-    That pose is the joint's rest position. The child's size is its node's size times the edge's scale factors.
-    Table 1 gives the ranges: 3 to 10 body parts, length 0.2 to 1.0 m, radius 0.1 to 0.4 m, <var>θ</var>, <var>φ</var>,
-    <var>δ</var> from 0 to π, density 1000 kg/m³. The settings panel's <em>New creatures: Table 1 ranges</em> can narrow
-    them for the creatures a run makes. The part nearest the body's centre of mass is the <em>central body</em> (drawn brighter);
-    stage 2's brain looks at the world from it.
-  </p>
-</section>
-
-<section id="explain-controllers" aria-labelledby="explain-controllers-h">
-  <h3 id="explain-controllers-h">2. Joints: controllers (equation 1) and motors</h3>
-  <p>
-    Every DOF has a controller: <var>N</var> control points <var>p</var><sub>0</sub> … <var>p</var><sub><var>N</var>−1</sub>
-    between −1 and 1 (Table 1: 2 to 6 points), spread evenly over a cycle of <var>D</var> seconds (0.3 to 1.2 s, the same
-    <var>D</var> for every joint of a creature). Between two points the signal follows half a cosine wave, so it passes
-    smoothly through every point and repeats every <var>D</var> seconds:
-  </p>
-  <p class="equation" role="math" aria-label="equation 1">
-    <var>U</var>(<var>t</var>) = (<var>p</var><sub><var>n</var></sub> + <var>p</var><sub><var>n</var>+1</sub>) / 2
-    + (<var>p</var><sub><var>n</var></sub> − <var>p</var><sub><var>n</var>+1</sub>) / 2 · cos(π (<var>N t</var> / <var>D</var> − <var>n</var>)),
-    &nbsp; with <var>n</var> = ⌊<var>N t</var> / <var>D</var>⌋ and <var>p</var><sub><var>N</var></sub> = <var>p</var><sub>0</sub>
-    <span class="eqno">(1)</span>
-  </p>
-  <p>
-    In words: <var>U</var> is the position the joint is asked to be at, −1 meaning one end of its range and +1 the other.
-    A <em>PD motor</em> (proportional–derivative, like a spring with a shock absorber) pulls the joint towards it.
-    The paper gives no motor strength; evoswim makes the strongest torque grow with the cube of the joint's radius
-    (2·10⁵ N/m² × π<var>r</var>³, as Sims scaled strength with the parts' cross-section), reached 0.5 rad away from the target,
-    with just enough damping not to wobble. The <em>phase shift</em> box of stage 1 lets each controller start at its own
-    point of the cycle (the paper's future work), so a wave can run down the body like an eel's.
-  </p>
-</section>
-
-<section id="explain-water" aria-labelledby="explain-water-h">
-  <h3 id="explain-water-h">3. Water (equations 2 to 9)</h3>
-  <p>
-    There is no gravity, only water of density <var>ρ</var> = 1000 kg/m³. Each capsule feels a drag that grows with the
-    square of its speed and always opposes its motion; moving sideways costs more than moving along its axis.
-    <var>v</var> is the capsule's velocity, <var>ω</var> its spin, both in the capsule's own axes (<var>z</var> along it), and
-    <var>θ</var><sub><var>v</var></sub> the angle between <var>v</var> and the axis.
-  </p>
-  <p class="equation" role="math" aria-label="equation 2">
-    <var>F</var> = −<var>ρ</var> <var>A</var> |<var>v</var>| <var>v</var>, &nbsp;
-    <var>A</var> = 2 <var>R L</var> sin <var>θ</var><sub><var>v</var></sub> + π <var>R</var>²
-    <span class="eqno">(2)</span>
-  </p>
-  <p>
-    <var>A</var> is the shadow the capsule casts along its direction of motion. Turning is resisted too. For the
-    cylinder, adding up thin slices:
-  </p>
-  <p class="equation" role="math" aria-label="equations 3 to 5">
-    <var>T</var><sub>c,<var>x</var></sub> = −<var>ρ R L</var>⁴ |<var>ω</var><sub><var>x</var></sub>| <var>ω</var><sub><var>x</var></sub> / 16
-    (and the same about <var>y</var>), &nbsp;
-    <var>T</var><sub>c,<var>z</var></sub> = −<var>ρ</var> (<var>L</var> + 2<var>R</var>) <var>R</var>⁴ |<var>ω</var><sub><var>z</var></sub>| <var>ω</var><sub><var>z</var></sub> / 2
-    <span class="eqno">(3–5)</span>
-  </p>
-  <p>and for the two half-spheres, pushed at a lever arm <var>l</var> from the centre:</p>
-  <p class="equation" role="math" aria-label="equations 6 to 8">
-    <var>T</var><sub>s,<var>x</var></sub> = −<var>ρ</var> π <var>R</var>² |<var>ω</var><sub><var>x</var></sub>| <var>ω</var><sub><var>x</var></sub> <var>l</var><sub><var>x</var></sub>³, &nbsp;
-    <var>l</var><sub><var>x</var></sub> = 4<var>R</var>/(3π) + <var>L</var>/2; &nbsp;
-    <var>T</var><sub>s,<var>z</var></sub> = −<var>ρ</var> π <var>R</var>² |<var>ω</var><sub><var>z</var></sub>| <var>ω</var><sub><var>z</var></sub> <var>l</var><sub><var>z</var></sub>³, &nbsp;
-    <var>l</var><sub><var>z</var></sub> = 4<var>R</var>/(3π)
-    <span class="eqno">(6–8)</span>
-  </p>
-  <p class="equation" role="math" aria-label="equation 9">
-    <var>T</var> = (<var>T</var><sub>c,<var>x</var></sub> + <var>T</var><sub>s,<var>x</var></sub>) <var>x̂</var>
-    + (<var>T</var><sub>c,<var>y</var></sub> + <var>T</var><sub>s,<var>y</var></sub>) <var>ŷ</var>
-    + (<var>T</var><sub>c,<var>z</var></sub> + <var>T</var><sub>s,<var>z</var></sub>) <var>ẑ</var>
-    <span class="eqno">(9)</span>
-  </p>
-  <p>
-    4<var>R</var>/(3π) is how far a half disc's centre of area lies from its straight edge. The paper prints
-    <var>l</var>² in (6–8): see <a href="#explain-departures">departures</a>; the settings panel's <em>Water</em> folder switches
-    between the two (<em>hemisphere torque</em>), and the creature shown swims again in the water chosen.
-  </p>
-</section>
-
-<section id="explain-stage1" aria-labelledby="explain-stage1-h">
-  <h3 id="explain-stage1-h">4. Stage 1: fitness (equation 10) and the genetic algorithm</h3>
-  <p>A creature swims for a fixed number of steps of 0.05 s (the page's <em>steps per evaluation</em>, 500 in the paper) and scores</p>
-  <p class="equation" role="math" aria-label="equation 10">
-    <var>f</var> = <var>k</var><sub>a</sub> <var>d</var><sub>tot</sub> + <var>k</var><sub>b</sub> ∫ <var>v</var>(<var>t</var>) · <var>u</var>(<var>t</var> − 1) d<var>t</var>,
-    &nbsp; <var>k</var><sub>a</sub> = 0.5, <var>k</var><sub>b</sub> = 1.0 (Table 1)
-    <span class="eqno">(10)</span>
-  </p>
-  <p>
-    <var>d</var><sub>tot</sub> is how far the centre of mass ends up from where it started, in a straight line;
-    the integral adds up, step by step, the speed in the direction the creature was already going
-    (<var>u</var>(<var>t</var> − 1) is the unit direction of the previous step's velocity). So going far <em>and</em> keeping
-    a steady heading both pay; circling does not. Higher is better: this is the page's <em>best fitness</em> in stage 1.
-    A run whose parts pass 1000 m/s has <em>blown up</em> and ranks below every complete run. After a quarter of the run,
-    a creature below a fifth of last generation's least fit one (scaled to a quarter run) is stopped early (the interim cull).
-  </p>
-  <p>
-    Each generation (section 8), the best 20% (<em>elite fraction</em>) go on unchanged. Every other child has two parents
-    picked by a roulette wheel (fitter creatures get bigger slices) and is made by one of four ways, in proportion to the
-    four rates: a <em>copy</em> of one parent (the fitter one with probability <em>copy takes the fitter</em>, 0.9), a
-    <em>crossover</em> (the first parent's nodes up to a random point, the second parent's after it), a <em>graft</em> (a branch of one parent joined
-    onto the other), or a brand-new <em>random</em> creature; 30%, 30%, 30% and 10% in the paper. The rates are weights:
-    evoswim divides each by their sum, so they need not add up to 1 (the panel shows the resulting shares).
-    All but the random ones are then mutated: a few numbers nudged, and now and then a node, an edge, a DOF or a control
-    point added or dropped (the <em>Mutation</em> folder). The same seed and settings give the same run, whatever the
-    number of workers.
-  </p>
-</section>
-
-<section id="explain-stage2" aria-labelledby="explain-stage2-h">
-  <h3 id="explain-stage2-h">5. Stage 2: the brain and the path (equations 11 to 13)</h3>
-  <p>
-    The brain is a small network with one hidden layer whose nodes use the bipolar sigmoid
-    <var>f</var>(<var>x</var>) = 2 / (1 + <var>e</var><sup>−<var>x</var></sup>) − 1 (outputs between −1 and 1).
-    <strong>Inputs</strong>, seen from the central body: the direction to the <em>target point</em>, the direction the
-    centre of mass is moving, and the brain's own previous outputs. <strong>Outputs</strong>, read at the start of each
-    cycle and held for it: per joint a <em>scale</em> (the controller's swing times 1 + <var>o</var>, from 0 to 2) and a
-    <em>phase</em> (the rhythm shifted by up to half a cycle), and one new cycle duration
-    <var>D</var> (1 + 0.5 <var>o</var>), kept within 0.3 to 1.2 s. A brain of zero weights swims the creature exactly as
-    stage 1 evolved it.
-  </p>
-  <p>
-    The <strong>target point</strong> (Figure 7): find the part of the path nearest the centre of mass; draw the velocity
-    arrow (one second long) from the centre of mass; the target is where the path crosses the plane through the arrow's tip,
-    square to that part of the path. A faster creature looks further ahead. It is the magenta marker in the scene.
-  </p>
-  <p class="equation" role="math" aria-label="equation 11">
-    <var>f</var> = ∫ ( <var>k</var><sub>1</sub> <var>d</var><sub>min</sub>(<var>t</var>) − <var>k</var><sub>2</sub> <var>v</var><sub>t</sub>(<var>t</var>) − <var>k</var><sub>3</sub> <var>a</var><sub>T</sub>(<var>t</var>) ) d<var>t</var>,
-    &nbsp; <var>k</var><sub>1</sub> = 0.1, <var>k</var><sub>2</sub> = 2.0, <var>k</var><sub>3</sub> = 1.0 (Table 1)
-    <span class="eqno">(11)</span>
-  </p>
-  <p>
-    Lower is better. <var>d</var><sub>min</sub> is the distance from the centre of mass to the path (a penalty);
-    <var>v</var><sub>t</sub> the speed along the path's direction there and <var>a</var><sub>T</sub> the acceleration
-    towards the target point (both rewards). The settings panel's <em>Path following: equation 11</em> sets
-    <var>k</var><sub>1</sub>, <var>k</var><sub>2</sub>, <var>k</var><sub>3</sub> for the next training.
-  </p>
-  <p>
-    <strong>Groups (equation 12).</strong> Creatures are ranked in three groups: those that finished the run first, then
-    <em>heading failures</em> (the centre of mass strayed more than 3 body lengths from the path), then blow-ups. A failed
-    run scores a huge penalty, <var>P</var> = 10⁶ for a heading failure or <var>Q</var> = 2·10⁶ for a blow-up, plus its
-    mean score up to the moment <var>t</var><sub>a</sub> it failed, so failures are still compared among themselves:
-  </p>
-  <p class="equation" role="math" aria-label="equation 12">
-    <var>f</var> = <var>P</var> (or <var>Q</var>) + (1 / <var>t</var><sub>a</sub>) ∫<sub>0</sub><sup><var>t</var><sub>a</sub></sup>
-    ( <var>k</var><sub>1</sub> <var>d</var><sub>min</sub> − <var>k</var><sub>2</sub> <var>v</var><sub>t</sub> − <var>k</var><sub>3</sub> <var>a</var><sub>T</sub> ) d<var>t</var>
-    <span class="eqno">(12)</span>
-  </p>
-  <p>
-    <strong>Checktime (equation 13).</strong> Failures are only checked up to the time <var>t</var><sub>c</sub>,
-    which grows with the share of survivors:
-  </p>
-  <p class="equation" role="math" aria-label="equation 13">
-    <var>t</var><sub>c</sub>(<var>g</var> + 1) = <var>ζ</var> ( (1 − <var>α</var>) <var>S</var><sub><var>g</var></sub> / <var>P</var> + <var>α</var> )
-    <span class="eqno">(13)</span>
-  </p>
-  <p>
-    <var>ζ</var> is the whole run, <var>S</var><sub><var>g</var></sub> how many survived generation <var>g</var>,
-    <var>P</var> here the population and <var>α</var> the starting fraction (0.3; the paper does not give it). Early on, when
-    few survive, brains are judged on a short stretch; as more survive, on more of the run. The training chart shows
-    best fitness and survivors per generation.
-  </p>
-</section>
-
-<section id="explain-departures" aria-labelledby="explain-departures-h">
-  <h3 id="explain-departures-h">6. Where evoswim departs from the paper, and why</h3>
+<section id="explain-see" aria-labelledby="explain-see-h">
+  <h3 id="explain-see-h">What you see</h3>
   <ul>
-    <li>
-      <strong>The physics engine is our own.</strong> The paper used ODE's articulated bodies. evoswim steps the same kind
-      of body (joint angles, no gaps at the joints) with Featherstone's articulated-body algorithm, whose cost grows only
-      in proportion to the number of joints: a step of a 5-part creature takes a few microseconds, so the paper's hours
-      of evolution take seconds here. The motors and joint limits are springs solved implicitly inside it, so they stay
-      steady at the paper's step of 0.05 s.
-    </li>
-    <li>
-      <strong>The hemisphere torque uses the dimensionally consistent <var>l</var>³, not the printed <var>l</var>².</strong> As printed, equations 6 to 8
-      have the units of a force (newtons), not of a torque (newton metres): one factor of the lever arm is missing.
-      The push on a half-sphere is <var>ρ</var> π <var>R</var>² (<var>ω l</var>)², and its torque is that push times
-      <var>l</var>. The printed form stays selectable (settings panel, <em>Water</em>; <code>evoswim drag --printed</code>)
-      to compare. For every part Table 1 allows, <var>l</var> is under 1 m, so <var>l</var>² is larger than
-      <var>l</var>³: printed water resists turning more.
-    </li>
-    <li>
-      <strong>The drag cannot overshoot.</strong> Applied in one step of 0.05 s, quadratic drag can reverse a light part's
-      motion instead of slowing it, and the genetic algorithm then breeds creatures that swim on that numerical error
-      (one went 34 m at a step of 0.05 s but 7 m at 0.01 s). evoswim divides each drag term by
-      1 + <var>N c</var>|<var>v</var>|d<var>t</var>/<var>m</var> (<var>N</var> the number of parts), which never lets a
-      step reverse a motion and tends to 1, the paper's drag unchanged, as the step shrinks.
-    </li>
-    <li>
-      <strong>Momentum is conserved.</strong> A body stepped in joint angles (reduced coordinates, as the paper's ODE
-      bodies and our own articulated-body engine are) does not conserve momentum on its own: with the first engine we
-      used, a flapping chain in empty space drifted 10 m in 25 s. After each step evoswim corrects the
-      body's overall motion so that only the water's push changes it (<var>M</var> Δ<var>v</var> = <var>F</var> Δ<var>t</var>,
-      Δ<var>L</var> = <var>T</var> Δ<var>t</var>); the joints' own motion is untouched.
-    </li>
-    <li>
-      <strong>Drag with |<var>ω</var>| <var>ω</var>.</strong> The paper writes <var>ω</var>², whose sign would push
-      some rotations along instead of against.
-    </li>
-    <li>
-      <strong>Choices where the paper is silent</strong>: the motor strength (above); the interim cull compares like with
-      like (a quarter run against a quarter of last generation's least fitness); the brain's weights are laid out as the
-      network has them (the paper's printed count of (<var>H</var> + 1)(4<var>N</var> + 9) has too many output biases);
-      <var>α</var> = 0.3; a heading failure at 3 body lengths. Every choice, with its measurement, is in
-      <code>docs/model.md</code>.
-    </li>
-    <li>
-      <strong>Known limit</strong>: at the paper's step of 0.05 s evolved swimmers still go 1.4 to 1.65 times as far as at
-      0.01 s.
-    </li>
+    <li>Each creature is a few <strong>body parts</strong> (rounded tubes) joined by <strong>joints</strong>. The bright part in the middle is its main body.</li>
+    <li>Every joint swings back and forth in a rhythm. Pushing against the water with those swings is how it swims. There is no gravity and no floor to walk on.</li>
+    <li>The numbers in the corner say how long it has swum, how far it got and its <strong>fitness</strong>: its score for swimming far and straight.</li>
   </ul>
+</section>
+
+<section id="explain-steps" aria-labelledby="explain-steps-h">
+  <h3 id="explain-steps-h">The two steps</h3>
+  <p>
+    <strong>1. Evolve a swimmer.</strong> Press <em>Evolve</em>. The computer makes 100 random creatures and lets each one swim
+    for a while. The ones that got furthest become the parents of the next <em>generation</em>: copies with small random
+    changes, or mixes of two parents. After many generations the swimmers are much better than the first random ones.
+    The chart shows the best and the average score of each generation, and the best creature so far swims in the scene.
+    When it is done, move the slider to see the champion of any generation.
+  </p>
+  <p>
+    <strong>2. Teach it to follow a path.</strong> Now the body and its rhythm stay the same, and the creature gets a
+    small <em>brain</em>. The brain looks at where the path goes and makes each joint swing a bit stronger, weaker,
+    earlier or later, so the creature turns. <em>Swim the path</em> shows it before training; <em>Train</em> evolves
+    brains the same way as bodies, keeping the ones that stay closest to the path. The pink marker is the point it aims for.
+  </p>
 </section>
 
 <section id="explain-try" aria-labelledby="explain-try-h">
-  <h3 id="explain-try-h">7. What to try next</h3>
+  <h3 id="explain-try-h">What to try next</h3>
   <ul>
-    <li><strong>Luck or design?</strong> Evolve with a small run (population 20, 10 generations, 200 steps), then change only the <em>seed</em> and evolve again. Same rules, different luck: compare the best fitness and the bodies.</li>
-    <li><strong>Eels against blobs.</strong> In <em>New creatures: Table 1 ranges</em>, set radius 0.10–0.15 and length 0.6–1.0 (thin, long parts), and <em>child scale</em> 1–1 so every part keeps its node's size; evolve; then try radius 0.3–0.4, length 0.2–0.3. Which swims further? Tick <em>phase shift</em> for the eel.</li>
-    <li><strong>How many parts?</strong> Set <em>body parts</em> 3–3, then 8–10. Does a longer body help?</li>
-    <li><strong>Printed water.</strong> Switch <em>hemisphere torque</em> to "as printed" and watch the same creature swim again: the distance in the corner changes. Evolve in printed water and compare.</li>
-    <li><strong>Is selection doing the work?</strong> Set <em>random rate</em> to 1 and every other breeding rate to 0: the algorithm becomes a random search. Compare its chart with the paper's rates. Then try <em>elite fraction</em> 0: can the best fitness now fall from one generation to the next?</li>
-    <li><strong>Mutation.</strong> Raise <em>numbers nudged per child</em> to 10 or the <em>nudge size</em> to 0.5: faster change, or chaos?</li>
-    <li><strong>What the path score rewards.</strong> In <em>Path following</em>, set <var>k</var><sub>2</sub> to 0 and train: with no reward for speed, brains learn to hover near the path (the paper's "local optimum" of staying close at low speed). Then set <var>k</var><sub>1</sub> to 0 instead.</li>
-    <li><strong>Does it generalise?</strong> Train on the s-curve, then pick the spiral or the heart preset: the trained creature swims paths it never saw (the paper's Figure 13). Drag a path point and watch it adapt.</li>
-    <li><strong>Keep your settings.</strong> <em>Copy a link with these settings</em> for a class, or <em>Download settings</em> and run the same evolution on a computer: <code>evoswim evolve --settings evoswim-settings.json --out best.json</code>.</li>
+    <li><strong>Is it luck?</strong> Open <em>Advanced settings</em>, change the <em>seed</em> (the dice the computer rolls) and evolve again. Do you get the same kind of swimmer?</li>
+    <li><strong>Faster or slower.</strong> Use <em>Faster</em> and <em>Slower</em> at the top to watch a swim in slow motion, or <em>Step</em> to go one moment at a time.</li>
+    <li><strong>Which generation learnt it?</strong> After a run, move the slider back to generation 0, then forward. When did the big jump happen?</li>
+    <li><strong>A path of your own.</strong> Drag the path's points in the scene, or raise and lower them, then press <em>Swim the path</em>. Can a trained creature follow a path it has never seen?</li>
+    <li><strong>Look inside.</strong> Under <em>Look inside</em>, turn on the drag arrows: they show how the water pushes each part.</li>
+    <li><strong>Share it.</strong> <em>Share link</em> makes a link to the creature on screen, to send to a friend.</li>
   </ul>
 </section>
+
+<details class="teachers" id="explain-teachers" data-testid="explain-teachers">
+  <summary>For teachers: the model (the equations, and where evoswim departs from the paper)</summary>
+  <p>
+    evoswim follows a two-step method for making swimming creatures (after Karl Sims, 1994).
+    <strong>Stage 1</strong> evolves a body and the rhythm of its joints until it swims straight and fast.
+    <strong>Stage 2</strong> keeps that body and rhythm and trains a small neural network, the <em>brain</em>,
+    that speeds up, slows down and shifts each joint's rhythm so that the creature follows a path you draw.
+    Both stages use a genetic algorithm: make many candidates, score each by simulating it, keep and breed the best.
+  </p>
+  <nav aria-label="Contents for teachers">
+    <ol>
+${TEACHER_SECTIONS.map((t) => `      <li><a href="#${t.id}">${t.title}</a></li>`).join('\n')}
+    </ol>
+  </nav>
+${TEACHER_SECTIONS.map((t, i) => `  <section id="${t.id}" aria-labelledby="${t.id}-h">\n    <h3 id="${t.id}-h">${i + 1}. ${t.title}</h3>\n${t.html}\n  </section>`).join('\n')}
+</details>
 `;
+
+/** The panel's text. Equation numbers are the paper's; "Table 1" is its table of values. */
+export const EXPLAIN_HTML = STUDENT_HTML;
 
 /** Wires the toggle and fills the panel; returns a function that tells whether it is open. */
 export function initExplain(toggle: HTMLButtonElement, panel: HTMLElement): { open(): boolean; setOpen(open: boolean): void } {
@@ -304,6 +107,9 @@ export function initExplain(toggle: HTMLButtonElement, panel: HTMLElement): { op
     if (!a) return;
     e.preventDefault();
     const target = panel.querySelector<HTMLElement>(a.getAttribute('href') ?? '');
+    // A teachers' section opens their part first.
+    const fold = target?.closest('details');
+    if (fold) fold.open = true;
     target?.scrollIntoView({ block: 'start' });
     target?.querySelector<HTMLElement>('h3')?.setAttribute('tabindex', '-1');
     target?.querySelector<HTMLElement>('h3')?.focus();

@@ -2,12 +2,18 @@
 // each with its name, how it was made (its file's provenance: the command and
 // the seed) and what it does. Choosing one shows it: a swimmer swims straight,
 // a follower swims its shipped path. The item shown is marked (aria-pressed).
+// The strip is a toolbar: one Tab stop, the arrow keys move between items.
+// Each button is named by the creature's name alone; how it was made is its
+// description (and shown in smaller text), so a voice command of the visible
+// name finds it.
 import { errorText } from '../shared/protocol';
 import { originOf, parseGallery, provenanceOf, type Gallery, type GalleryItem, type Origin } from './gallery-model';
 import type { PathEditor } from './path-editor';
+import { Roving } from './roving';
 
 /** What the gallery, imports and links need of the page (main.ts). */
 export interface ShowHost {
+  /** One line in the error element for a creature that could not be shown; '' withdraws it. */
   showError(message: string): void;
   /**
    * Shipped genome text, swimming straight; a failed load names `file` and swims a
@@ -79,6 +85,7 @@ export class GalleryPanel {
     this.#host = host;
     this.#editor = editor;
     this.#list = list;
+    new Roving(list, () => this.#entries.map((e) => e.button), { orientation: 'horizontal' });
   }
 
   /** Reads the manifest and every creature in it, and lists them; false when there is no gallery. */
@@ -105,13 +112,7 @@ export class GalleryPanel {
       const c = got.text === null ? null : canonical(got.text);
       return { item, genome: got.text, problem: got.problem, canonical: c, origin, button: this.#button(item, origin, got.problem) };
     });
-    this.#list.replaceChildren(
-      ...this.#entries.map((e) => {
-        const li = document.createElement('li');
-        li.append(e.button);
-        return li;
-      }),
-    );
+    this.#list.replaceChildren(...this.#entries.map((e) => e.button));
     this.#mark();
     return true;
   }
@@ -217,8 +218,9 @@ export class GalleryPanel {
     about.className = 'sr-only';
     about.id = `gallery-about-${item.id}`;
     about.textContent = item.about;
+    // The name names the button; the rest describes it (read after the name, not as part of it).
+    for (const el of [meta, cmd, about]) el.setAttribute('aria-hidden', 'true');
     b.append(name, meta, cmd, about);
-    b.setAttribute('aria-labelledby', name.id);
     b.setAttribute('aria-describedby', `${about.id} ${meta.id} ${cmd.id}`);
     b.title = `${item.about}${origin.madeBy ? `\nMade by: ${origin.madeBy}` : ''}`;
     if (problem !== null) b.disabled = true;
@@ -227,9 +229,9 @@ export class GalleryPanel {
   }
 }
 
-function note(text: string): HTMLLIElement {
-  const li = document.createElement('li');
-  li.className = 'hint';
-  li.textContent = text;
-  return li;
+function note(text: string): HTMLElement {
+  const p = document.createElement('p');
+  p.className = 'hint';
+  p.textContent = text;
+  return p;
 }

@@ -71,6 +71,8 @@ export class GenomePanel {
     ui.shareButton.addEventListener('click', () => void this.#share());
     ui.followCamera.addEventListener('change', () => {
       scene.followCamera = ui.followCamera.checked;
+      // Ticked: follow the creature now, even when the view was fitted to the path.
+      if (ui.followCamera.checked) scene.unframe();
     });
     scene.followCamera = ui.followCamera.checked;
     // A link pasted into the address bar of the open page changes only the hash.

@@ -13,6 +13,7 @@
 // localStorage and can be set in the URL (gui-model.ts names the parameters).
 import GUI, { type Controller } from 'lil-gui';
 import { errorText } from '../shared/protocol';
+import type { ErrorSink } from './error-bar';
 import {
   BREEDING_KEYS,
   copySettings,
@@ -38,10 +39,8 @@ import {
 } from './gui-model';
 
 export interface SettingsHost {
-  /** One line in the page's error element ('' hides it). */
-  showError(message: string): void;
-  /** The text the error element shows now ('' when hidden). */
-  currentError(): string;
+  /** The page's error line: the panel's problems are filed under 'settings', the URL's under 'settings-url'. */
+  errors: ErrorSink;
   /** The stage-1 form's seed input (the panel's seed is the same value). */
   seedInput: HTMLInputElement;
   /** The drag form changed: the creature shown swims again in the new water. */
@@ -120,7 +119,6 @@ export class SettingsPanel {
   #sharesControl: Controller | null = null;
   #problem: string | null = null;
   #checked = true;
-  #shownError = '';
   #timer: ReturnType<typeof setTimeout> | null = null;
   #checks = 0;
   readonly #controllers: Controller[] = [];
@@ -150,7 +148,7 @@ export class SettingsPanel {
     this.#build();
     this.#sync();
     // Not the panel's own message: a later check does not clear it.
-    if (query.errors.length) host.showError(query.errors.join('; '));
+    if (query.errors.length) host.errors.show('settings-url', query.errors.join('; '));
     // A value from the URL or storage is checked at once; the paper's need no check.
     if (!isPaper(this.#s)) this.#schedule();
   }
@@ -319,14 +317,12 @@ export class SettingsPanel {
   }
 
   #show(message: string): void {
-    this.#shownError = message;
-    this.#host.showError(message);
+    this.#host.errors.show('settings', message);
   }
 
-  /** Clears the error line if it still shows the panel's message. */
+  /** Withdraws the panel's message, if it has one standing. */
   #clear(): void {
-    if (this.#shownError !== '' && this.#host.currentError() === this.#shownError) this.#host.showError('');
-    this.#shownError = '';
+    this.#host.errors.clear('settings');
   }
 
   /** The stage-1 form's other whole numbers and its phase shift box, as far as they read well. */

@@ -22,6 +22,13 @@ const GRID_CELL = 2;
 const PATH_COLOUR = 0xfff2a8;
 const HANDLE = 0x7cc8e4;
 const HANDLE_SELECTED = 0xff5fa2;
+/** A path handle's radius on screen (CSS pixels), whatever the distance: small enough to see the scene past it. */
+const HANDLE_PX = 7;
+const HANDLE_SELECTED_PX = 10;
+/** How near (CSS pixels) a press must land to a handle to grab it: a fingertip needs more room than a mouse. */
+const PICK_PX = { mouse: 14, touch: 26 } as const;
+/** The view of a fitted path: from this far above the horizontal (radians), from the side. */
+const FIT_ELEVATION = 0.75;
 const TARGET = 0xff3d7f;
 const TRAIL = 0xffffff;
 /** At most this many centre-of-mass dots; the oldest go first. */
@@ -57,7 +64,13 @@ export class SwimScene {
   readonly #path = new THREE.Group();
   #pathLine: THREE.Line | null = null;
   #handles: THREE.Mesh[] = [];
-  readonly #handleGeometry = new THREE.SphereGeometry(0.18, 16, 10);
+  /** A unit sphere, scaled each frame to HANDLE_PX on screen. */
+  readonly #handleGeometry = new THREE.SphereGeometry(1, 16, 10);
+  #selectedHandle = -1;
+  /** The view is fitted to the path: the camera holds still instead of following the creature. */
+  #framed = false;
+  /** Software WebGL (no GPU): drawn at a lower resolution without antialiasing, so a frame stays short. */
+  readonly software: boolean;
   readonly #targetMarker: THREE.Mesh;
   readonly #trail: THREE.Points;
   #trailCount = 0;
@@ -76,9 +89,13 @@ export class SwimScene {
 
   constructor(canvas: HTMLCanvasElement) {
     this.#canvas = canvas;
+    // A software rasteriser (SwiftShader, llvmpipe: no GPU, as on some school machines and in
+    // headless tests) fills every pixel on the CPU the workers need: a full-size antialiased
+    // frame took 100 to 200 ms there, a half-size plain one under 60 (npm run bench:longtasks).
+    this.software = softwareWebGl();
     // preserveDrawingBuffer: tests (and people) can read the pixels after a frame.
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !this.software, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(this.software ? 0.5 : Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
 
     this.camera = new THREE.PerspectiveCamera(50, 1, 0.05, 400);
@@ -143,6 +160,8 @@ export class SwimScene {
     this.#snowBase = Float32Array.from((this.#snow.geometry.getAttribute('position') as THREE.BufferAttribute).array as Float32Array);
     scene.add(this.#snow);
     scene.add(this.#creature);
+    // Hidden until a path is followed or edited.
+    this.#path.visible = false;
     scene.add(this.#path);
 
     this.#targetMarker = new THREE.Mesh(
@@ -161,7 +180,6 @@ export class SwimScene {
     scene.add(this.#trail);
   }
 
-  /** Draws the path as a line with a handle (sphere) per point; `selected` is highlighted. */
   /** Shows or hides the path and its handles (hidden while swimming straight, so they do not hide the creature). */
   setPathShown(shown: boolean): void {
     this.#path.visible = shown;
@@ -171,6 +189,7 @@ export class SwimScene {
     return this.#path.visible;
   }
 
+  /** Draws the path as a line with a handle (sphere) per point; `selected` is highlighted. */
   setPath(points: readonly Vec3[], selected: number): void {
     if (this.#pathLine) {
       this.#pathLine.geometry.dispose();
@@ -190,14 +209,70 @@ export class SwimScene {
       this.#path.add(this.#pathLine);
     }
     points.forEach((p, i) => {
-      const material = new THREE.MeshBasicMaterial({ color: i === selected ? HANDLE_SELECTED : HANDLE, transparent: true, opacity: 0.85, fog: false });
+      const material = new THREE.MeshBasicMaterial({ color: i === selected ? HANDLE_SELECTED : HANDLE, transparent: true, opacity: 0.85, fog: false, depthTest: i !== selected });
       const h = new THREE.Mesh(this.#handleGeometry, material);
       h.position.set(p[0], p[1], p[2]);
-      h.scale.setScalar(i === selected ? 1.35 : 1);
       h.userData['index'] = i;
+      if (i === selected) h.renderOrder = 2;
       this.#handles.push(h);
       this.#path.add(h);
     });
+    this.#selectedHandle = selected;
+    this.#sizeHandles();
+  }
+
+  /** The path's points, for a fit or a pick (the handles' positions). */
+  get handleCount(): number {
+    return this.#handles.length;
+  }
+
+  /** World metres per CSS pixel at distance `d` from the camera. */
+  #metresPerPixel(d: number): number {
+    const h = this.#canvas.clientHeight || 1;
+    return (2 * d * Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) / h;
+  }
+
+  /** Every handle HANDLE_PX across on screen (the selected one a little more), however near or far. */
+  #sizeHandles(): void {
+    for (const h of this.#handles) {
+      const d = h.position.distanceTo(this.camera.position);
+      const px = h.userData['index'] === this.#selectedHandle ? HANDLE_SELECTED_PX : HANDLE_PX;
+      h.scale.setScalar(Math.max(1e-4, px * this.#metresPerPixel(d)));
+    }
+  }
+
+  /** Frames `points`: the camera looks at their middle from above and aside, far enough to see them all; it then holds still (`unframe` to follow again). */
+  fitPath(points: readonly Vec3[]): void {
+    if (points.length === 0) return;
+    const box = new THREE.Box3();
+    for (const p of points) box.expandByPoint(new THREE.Vector3(p[0], p[1], p[2]));
+    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    const r = Math.max(1, sphere.radius);
+    const aspect = this.camera.aspect > 0 ? this.camera.aspect : 1;
+    const halfV = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const halfH = Math.atan(Math.tan(halfV) * aspect);
+    const distance = (1.12 * r) / Math.sin(Math.min(halfV, halfH));
+    const c = sphere.center;
+    const dir = new THREE.Vector3(0.35, Math.tan(FIT_ELEVATION), 1).normalize();
+    this.#target.copy(c);
+    this.controls.target.copy(c);
+    this.camera.position.copy(c).addScaledVector(dir, distance);
+    this.camera.far = Math.max(400, 3 * distance);
+    this.camera.updateProjectionMatrix();
+    this.#framed = true;
+    this.controls.update();
+    this.#placeGrid();
+    this.#sizeHandles();
+  }
+
+  /** Whether the view is fitted to the path (the camera does not follow the creature). */
+  get framed(): boolean {
+    return this.#framed;
+  }
+
+  /** Back to following the creature (if follow camera is on). */
+  unframe(): void {
+    this.#framed = false;
   }
 
   /** Shows the path's handles (while editing) or hides them (the line stays). */
@@ -205,33 +280,73 @@ export class SwimScene {
     for (const h of this.#handles) h.visible = show;
   }
 
-  /** The handle under a point of the canvas (client coordinates), or -1. */
-  pickHandle(clientX: number, clientY: number): number {
-    if (!this.#ray(clientX, clientY)) return -1;
-    const hit = this.#raycaster.intersectObjects(this.#handles.filter((h) => h.visible), false)[0];
-    const index = hit?.object.userData['index'];
-    return typeof index === 'number' ? index : -1;
+  /**
+   * The handle nearest a press on the canvas (client coordinates), within
+   * PICK_PX on screen (more for a finger), in front of the camera; or -1.
+   */
+  pickHandle(clientX: number, clientY: number, pointer: 'mouse' | 'touch' | 'pen' = 'mouse'): number {
+    const rect = this.#canvas.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0) return -1;
+    this.camera.updateMatrixWorld();
+    const reach = pointer === 'touch' ? PICK_PX.touch : PICK_PX.mouse;
+    let best = -1;
+    let bestD = reach * reach;
+    const v = new THREE.Vector3();
+    for (const h of this.#handles) {
+      if (!h.visible) continue;
+      v.copy(h.position).project(this.camera);
+      if (v.z < -1 || v.z > 1) continue; // behind the camera or beyond its far plane
+      const x = rect.left + ((v.x + 1) / 2) * rect.width;
+      const y = rect.top + ((1 - v.y) / 2) * rect.height;
+      const d = (x - clientX) ** 2 + (y - clientY) ** 2;
+      const index = h.userData['index'];
+      // The selected handle wins a tie, so it can always be grabbed again.
+      if (typeof index === 'number' && (d < bestD || (d === bestD && index === this.#selectedHandle))) {
+        best = index;
+        bestD = d;
+      }
+    }
+    return best;
   }
 
   /**
-   * Where a point of the canvas meets the dragging plane through `through`:
-   * horizontal (y = const), or, `vertical`, upright and facing the camera. Null when it misses.
+   * A drag of a point that starts at a press at (clientX, clientY): its plane
+   * faces the camera and goes through `point`, so the point moves by what the
+   * pointer moved on screen, at the point's depth (a 200 px drag moves it 200 px
+   * on screen, never metres along a grazing floor). `to` gives where the point
+   * is when the pointer is at (x, y); null if the ray misses the plane.
    */
-  planePoint(clientX: number, clientY: number, through: Vec3, vertical: boolean): Vec3 | null {
-    if (!this.#ray(clientX, clientY)) return null;
-    const origin = new THREE.Vector3(through[0], through[1], through[2]);
-    const normal = new THREE.Vector3(0, 1, 0);
-    if (vertical) {
-      this.camera.getWorldDirection(normal);
-      normal.y = 0;
-      if (normal.lengthSq() < 1e-9) return null;
-      normal.normalize();
-    }
+  dragPlane(point: Vec3, clientX: number, clientY: number): { to(x: number, y: number): Vec3 | null } | null {
+    const origin = new THREE.Vector3(point[0], point[1], point[2]);
+    const normal = this.camera.getWorldDirection(new THREE.Vector3()).negate();
     const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, origin);
-    const out = new THREE.Vector3();
-    if (!this.#raycaster.ray.intersectPlane(plane, out)) return null;
-    if (out.distanceTo(origin) > 200) return null;
-    return [out.x, out.y, out.z];
+    const hit = (x: number, y: number): THREE.Vector3 | null => {
+      if (!this.#ray(x, y)) return null;
+      const out = new THREE.Vector3();
+      return this.#raycaster.ray.intersectPlane(plane, out);
+    };
+    const start = hit(clientX, clientY);
+    if (!start) return null;
+    // The press need not be at the handle's centre: keep that offset.
+    const offset = origin.clone().sub(start);
+    return {
+      to: (x, y) => {
+        const p = hit(x, y);
+        if (!p) return null;
+        p.add(offset);
+        if (p.distanceTo(origin) > 1000) return null;
+        return [p.x, p.y, p.z];
+      },
+    };
+  }
+
+  /** Where point `p` is drawn on the canvas (client coordinates), or null when behind the camera. */
+  screenPoint(p: Vec3): { x: number; y: number } | null {
+    const rect = this.#canvas.getBoundingClientRect();
+    this.camera.updateMatrixWorld();
+    const v = new THREE.Vector3(p[0], p[1], p[2]).project(this.camera);
+    if (v.z < -1 || v.z > 1) return null;
+    return { x: rect.left + ((v.x + 1) / 2) * rect.width, y: rect.top + ((1 - v.y) / 2) * rect.height };
   }
 
   /** The target point while following a path (null hides the marker). */
@@ -330,10 +445,13 @@ export class SwimScene {
     this.showPoses(poses, poses, 1);
 
     // Frame the whole body from a little above and to the side: the seabed lies well below, the fog and the light beyond.
-    const distance = Math.max(3, 4.5 * extent);
-    this.#target.set(com[0], com[1], com[2]);
-    this.controls.target.copy(this.#target);
-    this.camera.position.set(com[0] + 0.6 * distance, com[1] + 0.28 * distance, com[2] + 0.75 * distance);
+    // A view fitted to the path stays as it is, so the creature is seen on the whole path.
+    if (!this.#framed) {
+      const distance = Math.max(3, 4.5 * extent);
+      this.#target.set(com[0], com[1], com[2]);
+      this.controls.target.copy(this.#target);
+      this.camera.position.set(com[0] + 0.6 * distance, com[1] + 0.28 * distance, com[2] + 0.75 * distance);
+    }
     this.#gridDepth = com[1] - Math.max(6, 3 * extent);
     this.#extent = extent;
     this.#com.set(com[0], com[1], com[2]);
@@ -362,7 +480,7 @@ export class SwimScene {
     if (!com.every(Number.isFinite)) return;
     this.#com.set(com[0], com[1], com[2]);
     this.#placeShadow();
-    if (!this.followCamera) return;
+    if (!this.followCamera || this.#framed) return;
     const k = 1 - Math.exp(-4 * Math.min(Math.max(seconds, 0), 0.5));
     this.#target.set(com[0], com[1], com[2]);
     this.#move.subVectors(this.#target, this.controls.target).multiplyScalar(k);
@@ -378,6 +496,7 @@ export class SwimScene {
     this.#clockSeconds += dt;
     this.#resize();
     this.controls.update();
+    this.#sizeHandles();
     this.#dome.position.copy(this.camera.position);
     this.#animateWater(this.#clockSeconds);
     this.renderer.render(this.#scene, this.camera);
@@ -460,6 +579,20 @@ export class SwimScene {
     this.renderer.setSize(width, height, false);
     this.camera.aspect = width / height;
     this.camera.updateProjectionMatrix();
+  }
+}
+
+/** Whether WebGL here is a software rasteriser (no GPU): SwiftShader, llvmpipe, softpipe or a "software" renderer. */
+function softwareWebGl(): boolean {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2') ?? document.createElement('canvas').getContext('webgl');
+    if (!gl) return false;
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  } catch {
+    return false;
   }
 }
 

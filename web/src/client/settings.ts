@@ -91,8 +91,14 @@ export function settingsFromQuery(search: string, base: EvolveSettings = DEFAULT
   return { settings, workers, errors };
 }
 
-/** How many evaluation workers: the override, else one per logical core; at least 1. */
+/**
+ * How many evaluation workers: the override, else one per logical core less
+ * one, left for the page (its drawing and its answers to clicks); at least 1.
+ * On a 2-core Chromebook that is 1 worker: a run takes longer (BENCHMARKS.md
+ * has the figures) and the page stays responsive.
+ */
 export function workerCount(override: number | null, hardwareConcurrency: number | undefined): number {
-  const n = override ?? (Number.isFinite(hardwareConcurrency) ? Math.floor(hardwareConcurrency ?? 1) : 1);
+  const cores = Number.isFinite(hardwareConcurrency) ? Math.floor(hardwareConcurrency ?? 1) : 1;
+  const n = override ?? cores - 1;
   return Math.max(1, Math.min(MAX_PAGE_WORKERS, n));
 }

@@ -4,7 +4,8 @@
 // between generations leaves the last finished generation's record whole.
 // `parseSavedRun` and `parseSavedTraining` check a record before the page
 // trusts it (tests/web).
-import type { EvolveSettings, TrainSettings } from '../shared/protocol';
+import { errorText, type EvolveSettings, type TrainSettings } from '../shared/protocol';
+import { ChampionRecord, type ChampionEntry } from './champions';
 
 export const RUN_FORMAT = 'evoswim-run';
 export const RUN_VERSION = 1;
@@ -33,7 +34,15 @@ export interface SavedRun {
   champion: string | null;
   /** Its fitness, or null. */
   best: number | null;
+  /** Each generation's champion, one entry per change (champions.ts); absent in records saved before the slider. */
+  champions?: ChampionEntry[];
   savedAt: string;
+}
+
+/** Whether an IndexedDB failure is the browser's storage being full (or over this site's quota). */
+export function isQuotaError(e: unknown): boolean {
+  const name = (e as { name?: unknown } | null)?.name;
+  return name === 'QuotaExceededError' || /quota/i.test(errorText(e));
 }
 
 function fail(field: string, message: string): never {
@@ -95,6 +104,12 @@ export function parseSavedRun(value: unknown): SavedRun {
   if (r.champion !== null && typeof r.champion !== 'string') fail('champion', 'is not a string or null');
   if (r.best !== null && (typeof r.best !== 'number' || !Number.isFinite(r.best))) fail('best', 'is not a finite number or null');
   if (typeof r.savedAt !== 'string') fail('savedAt', 'is not a string');
+  let champions: ChampionEntry[] | undefined;
+  try {
+    champions = r.champions === undefined ? undefined : ChampionRecord.from(r.champions, generation).toJSON();
+  } catch (e) {
+    fail('champions', errorText(e).replace(/^champions/, ''));
+  }
   return {
     format: RUN_FORMAT,
     version: RUN_VERSION,
@@ -106,6 +121,7 @@ export function parseSavedRun(value: unknown): SavedRun {
     history: r.history,
     champion: r.champion as string | null,
     best: r.best as number | null,
+    ...(champions ? { champions } : {}),
     savedAt: r.savedAt,
   };
 }

@@ -22,6 +22,7 @@ export class TrainChart {
   readonly #plot: uPlot;
   readonly #container: HTMLElement;
   #points = 0;
+  #drawScheduled: number | null = null;
   #history: readonly TrainPoint[] = [];
   /** Figure 11 (right): the chart's data as CSV, one row a generation. */
   readonly #csv: { refresh(): void };
@@ -73,6 +74,13 @@ export class TrainChart {
     this.#points = history.length;
     this.#history = [...history];
     this.#csv.refresh();
+    // Drawn at the next animation frame, once however many generations came meanwhile.
+    this.#drawScheduled ??= requestAnimationFrame(() => this.#draw());
+  }
+
+  #draw(): void {
+    this.#drawScheduled = null;
+    const history = this.#history;
     this.#plot.setData([history.map((h) => h.generation), history.map((h) => h.best), history.map((h) => h.survivors)]);
   }
 

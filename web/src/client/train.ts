@@ -1,19 +1,30 @@
-// The training panel (stage 2): settings, Train / Stop, the figures, progress
-// and chart, talking to the training coordinator (worker/train.worker.ts). The
-// best brain so far swims the path in the scene (at most every few seconds).
+// Step 2's training (stage 2): Train / Stop, watch mode, the figures,
+// progress and chart, talking to the training coordinator
+// (worker/train.worker.ts). The best brain so far swims the path in the scene
+// while it shows the training: in watch mode each generation's best brain
+// swims a full cycle before the next generation, otherwise a better one
+// replaces the last at most every few seconds. Saved as it goes, like stage 1.
 import { assertNever, errorText, type FromTrainer, type PoolFault, type TrainPhase, type TrainSettings, type ToTrainer } from '../shared/protocol';
+import type { ErrorSink } from './error-bar';
+import type { RunOwnership } from './ownership';
 import { parseWhole, RANGES } from './settings';
 import { startPageWorker } from './page-worker';
-import { LatestWriter, TRAINING_FORMAT, TRAINING_VERSION, openRunStore, parseSavedTraining, type RunStore, type SavedTraining } from './store';
+import { RunSaver, type Saving } from './saver';
+import type { ShowController } from './show';
+import { TRAINING_FORMAT, TRAINING_VERSION, openRunStore, parseSavedTraining, type SavedTraining } from './store';
 import { TrainChart, type TrainPoint } from './train-chart';
+import { WatchPacer, watchSteps } from './watch';
 import { element, fmt } from './dom';
 
 export interface TrainHost {
-  showError(message: string): void;
+  errors: ErrorSink;
+  /** What the scene shows, and the way to change it. */
+  show: ShowController;
+  /** Hears of every frame of the scene: the steps it advanced (watch mode counts them). */
+  onStepped(listener: (steps: number) => void): void;
+  ownership: RunOwnership;
   /** The creature to train (genome JSON) and the path (path JSON), or throws a one-line reason. */
   subject(): Promise<{ genome: string; path: string; name: string }>;
-  /** Swim this genome on the current path (training started, or a better brain came). */
-  follow(genome: string, note: string): void;
   /** Training finished or stopped with this champion: it is the creature to follow from now on. */
   trained(genome: string): void;
   /** Puts this path (path JSON) in the editor: a resumed training's. */
@@ -21,6 +32,8 @@ export interface TrainHost {
   setWorkers(n: number): void;
   /** The settings panel's part of a new training's settings (k1, k2, k3, drag form; gui.ts). */
   extraSettings?(): Partial<TrainSettings>;
+  /** Simulated seconds per step of the scene. */
+  dt: number;
 }
 
 /** What the tests read (`window.__evoswim.training()`). */
@@ -44,6 +57,13 @@ export interface TrainingView {
   stored: number | null;
   /** The creature with the best brain so far (genome JSON), or null. */
   champion: string | null;
+  /** Whether this tab saves its training, and if not why. */
+  saving: Saving;
+  watch: boolean;
+  /** In watch mode: the generation whose best brain is being shown before training goes on, or null. */
+  watching: number | null;
+  /** The scene shows this training's best brain. */
+  shown: boolean;
 }
 
 /** The page's small defaults; the paper's are population 200, 100 generations, 1000 steps. */
@@ -73,11 +93,15 @@ export class TrainPanel {
     generation: element('generation'),
     generationsOf: element('generations'),
     best: element('best-fitness'),
+    watch: element<HTMLInputElement>('train-watch'),
+    chartBox: element('train-chart-box'),
+    showRunBox: element('train-show-run-box'),
+    showRun: element<HTMLButtonElement>('train-show-run'),
   };
   readonly #chart: TrainChart;
   #worker: Worker | null = null;
   #run = 0;
-  #view: TrainingView = {
+  #view: Omit<TrainingView, 'saving' | 'watch' | 'watching' | 'shown'> = {
     phase: 'idle',
     generation: 0,
     generations: TRAIN_DEFAULTS.generations,
@@ -91,8 +115,10 @@ export class TrainPanel {
     stored: null,
     champion: null,
   };
-  #store: RunStore<SavedTraining> | null = null;
-  #writer: LatestWriter<SavedTraining> | null = null;
+  readonly #saver: RunSaver<SavedTraining>;
+  readonly #pacer: WatchPacer;
+  /** The best brain the scene shows of this run (an unchanged one swims on). */
+  #championShown: string | null = null;
   /** The saved training on offer. */
   #offer: SavedTraining | null = null;
   /** What this run trains: saved with every generation. */
@@ -112,37 +138,75 @@ export class TrainPanel {
     this.#host = host;
     this.#workers = workers;
     this.#view.workers = workers;
+    const watch = new URLSearchParams(location.search).get('watch');
+    if (watch !== null) this.#ui.watch.checked = !/^(0|false|off|no)$/i.test(watch);
     this.#chart = new TrainChart(element('train-chart'));
-    this.#ui.form.addEventListener('submit', (event) => {
-      event.preventDefault();
-      void this.#start();
-    });
-    this.#ui.stop.addEventListener('click', () => this.#send({ type: 'train-stop' }));
-    this.#ui.resume.addEventListener('click', () => this.#resume());
-    this.#ui.discard.addEventListener('click', () => void this.#discard());
-    this.#render();
-  }
-
-  /** Opens IndexedDB and offers a saved training; training works (without saving) if that fails. */
-  async init(): Promise<void> {
-    try {
-      this.#store = await openRunStore<SavedTraining>(indexedDB, 'stage2');
-    } catch (e) {
-      this.#host.showError(`Training will not be saved: IndexedDB is not available (${errorText(e)})`);
-      return;
-    }
-    this.#writer = new LatestWriter(
-      this.#store,
-      (e) => this.#host.showError(`Could not save the training: ${errorText(e)}`),
+    this.#saver = new RunSaver<SavedTraining>(
+      'training',
+      host.ownership,
+      host.errors,
       (record) => {
         this.#view.stored = record.generation;
       },
+      () => this.#render(),
     );
+    this.#pacer = new WatchPacer((generation) => {
+      this.#send({ type: 'train-watched', generation });
+      this.#render();
+    });
+    host.onStepped((steps) => {
+      if (host.show.showsRun('train')) this.#pacer.stepped(steps);
+    });
+    host.show.onChange(() => {
+      if (!host.show.showsRun('train')) this.#pacer.release();
+      this.#render();
+    });
+    const ui = this.#ui;
+    ui.form.addEventListener('submit', (event) => {
+      event.preventDefault();
+      void this.#start();
+    });
+    ui.stop.addEventListener('click', () => this.#send({ type: 'train-stop' }));
+    ui.resume.addEventListener('click', () => this.#resume());
+    ui.discard.addEventListener('click', () => void this.#discard());
+    ui.watch.addEventListener('change', () => {
+      if (!ui.watch.checked) this.#pacer.release();
+      if (this.#worker) this.#send({ type: 'train-watch', watch: ui.watch.checked });
+      this.#render();
+    });
+    ui.showRun.addEventListener('click', () => {
+      const c = this.#champion ?? this.#subject?.genome ?? null;
+      this.#championShown = c;
+      host.show.runStarted('train', c, `${this.#name} with its best brain so far.`);
+    });
+    host.ownership.onChange((state) => {
+      if (state === 'owner') void this.#open();
+    });
+    this.#render();
+  }
+
+  /** Opens IndexedDB and offers a saved training, if this tab owns the saved runs; training works (without saving) if that fails. */
+  async init(): Promise<void> {
+    if ((await this.#host.ownership.ready()) === 'owner') await this.#open();
+    this.#render();
+  }
+
+  async #open(): Promise<void> {
+    let store;
+    try {
+      store = await openRunStore<SavedTraining>(indexedDB, 'stage2');
+    } catch (e) {
+      this.#host.errors.show('storage', `Training will not be saved: IndexedDB is not available (${errorText(e)})`);
+      this.#saver.attach(null);
+      return;
+    }
+    this.#saver.attach(store);
+    if (this.#view.phase !== 'idle') return;
     let record: unknown;
     try {
-      record = await this.#store.load();
+      record = await store.load();
     } catch (e) {
-      this.#host.showError(`Could not read the saved training: ${errorText(e)}`);
+      this.#host.errors.show('storage', `Could not read the saved training: ${errorText(e)}`);
       return;
     }
     if (record === undefined || this.#view.phase !== 'idle') return;
@@ -150,8 +214,8 @@ export class TrainPanel {
     try {
       saved = parseSavedTraining(record);
     } catch (e) {
-      this.#host.showError(`The saved training in this browser is unreadable and was discarded (${errorText(e)})`);
-      await this.#store.clear().catch(() => {});
+      this.#host.errors.show('storage', `The saved training in this browser is unreadable and was discarded (${errorText(e)})`);
+      await store.clear().catch(() => {});
       return;
     }
     this.#offerSaved(saved);
@@ -183,12 +247,12 @@ export class TrainPanel {
     const saved = this.#offer;
     if (!saved || saved.done || this.#view.phase === 'running') return;
     this.#hideOffer();
-    this.#host.showError('');
+    this.#host.errors.clear('train');
     this.#host.showPath(saved.path);
     this.#begin(saved.settings, { genome: saved.genome, path: saved.path, name: saved.name }, saved.champion);
     this.#view.generation = saved.generation;
     this.#showHistory(saved.history);
-    this.#send({ type: 'train-resume', state: saved.state, workers: this.#workers });
+    this.#send({ type: 'train-resume', state: saved.state, workers: this.#workers, watch: this.#ui.watch.checked });
     this.#render();
   }
 
@@ -196,9 +260,9 @@ export class TrainPanel {
     this.#hideOffer();
     this.#render();
     try {
-      await this.#writer?.clear();
+      await this.#saver.clear();
     } catch (e) {
-      this.#host.showError(`Could not discard the saved training: ${errorText(e)}`);
+      this.#host.errors.show('storage', `Could not discard the saved training: ${errorText(e)}`);
     }
   }
 
@@ -208,7 +272,7 @@ export class TrainPanel {
     try {
       history = JSON.parse(text) as TrainPoint[];
     } catch (e) {
-      this.#host.showError(`Training: unreadable history (${errorText(e)})`);
+      this.#host.errors.show('train', `Training: unreadable history (${errorText(e)})`);
     }
     this.#chart.setHistory(history);
     this.#view.history = history;
@@ -219,8 +283,8 @@ export class TrainPanel {
   /** Saves where a run stands (after every generation and at its end). */
   #save(phase: TrainPhase, state: string, generation: number, generations: number, history: string, champion: string | null): void {
     const subject = this.#subject;
-    if (!this.#writer || !subject) return;
-    this.#writer.write({
+    if (!subject) return;
+    this.#saver.write({
       format: TRAINING_FORMAT,
       version: TRAINING_VERSION,
       settings: subject.settings,
@@ -242,7 +306,18 @@ export class TrainPanel {
     for (const [g, n] of this.#asked) if (g < this.#current.generation) evaluations += n;
     const start = this.#startedAt;
     const seconds = start === null ? 0 : ((this.#endedAt ?? performance.now()) - start) / 1000;
-    return { ...this.#view, history: [...this.#view.history], champion: this.#champion, chartPoints: this.#chart.points, evaluations, seconds };
+    return {
+      ...this.#view,
+      history: [...this.#view.history],
+      champion: this.#champion,
+      chartPoints: this.#chart.points,
+      evaluations,
+      seconds,
+      saving: this.#saver.saving,
+      watch: this.#ui.watch.checked,
+      watching: this.#pacer.waiting,
+      shown: this.#host.show.showsRun('train'),
+    };
   }
 
   #settings(): TrainSettings {
@@ -265,17 +340,17 @@ export class TrainPanel {
       settings = { ...this.#settings(), ...this.#host.extraSettings?.() };
       subject = await this.#host.subject();
     } catch (e) {
-      this.#host.showError(`Training: ${errorText(e)}`);
+      this.#host.errors.show('train', `Training: ${errorText(e)}`);
       this.#starting = false;
       this.#render();
       return;
     }
     this.#starting = false;
-    this.#host.showError('');
+    this.#host.errors.clear('train');
     if (this.#offer) this.#hideOffer(); // a new run takes the saved one's place
     this.#begin(settings, subject, null);
     this.#showHistory('[]');
-    this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers });
+    this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers, watch: this.#ui.watch.checked });
     this.#render();
   }
 
@@ -288,8 +363,9 @@ export class TrainPanel {
     Object.assign(this.#view, { phase: 'running', generation: 0, generations: settings.generations, best: null });
     this.#progress(0, settings.population);
     // The creature as it is (or its best brain so far) swims the path until a trained brain comes.
-    if (champion !== null) this.#host.follow(champion, `${subject.name} with its best brain so far, resuming.`);
-    else this.#host.follow(subject.genome, `${subject.name} on the path, before training.`);
+    this.#pacer.reset();
+    this.#championShown = champion ?? subject.genome;
+    this.#host.show.runStarted('train', this.#championShown, champion !== null ? `${subject.name} with its best brain so far, resuming.` : `${subject.name} on the path, before training.`);
     this.#championShownAt = performance.now();
     this.#asked.clear();
     this.#current = { generation: 0, evaluated: 0 };
@@ -311,7 +387,7 @@ export class TrainPanel {
     const worker = startPageWorker<FromTrainer>(
       'training',
       () => new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' }),
-      (message) => this.#host.showError(message),
+      (message) => this.#host.errors.show('train', message),
       (msg) => this.#onMessage(msg),
       () => {
         this.#worker = null;
@@ -338,13 +414,17 @@ export class TrainPanel {
         this.#showHistory(msg.history);
         this.#progress(msg.evaluated, msg.toEvaluate);
         this.#save(msg.phase, msg.state, msg.generation, msg.generations, msg.history, msg.champion);
-        if (msg.champion !== null && msg.champion !== this.#champion) {
-          this.#champion = msg.champion;
+        const changed = msg.champion !== null && msg.champion !== this.#champion;
+        if (msg.champion !== null) this.#champion = msg.champion;
+        if (msg.phase === 'running' && this.#ui.watch.checked && msg.generation > 0 && this.#champion !== null) {
+          this.#watchChampion(msg.generation - 1, this.#champion);
+        } else if (changed) {
           this.#queueChampion();
         }
         if (msg.phase !== 'running') {
           this.#championNow();
           if (this.#champion) this.#host.trained(this.#champion);
+          this.#host.show.runEnded('train', msg.generation - 1);
         }
         this.#render();
         return;
@@ -360,7 +440,7 @@ export class TrainPanel {
         return;
       case 'train-error':
         this.#host.setWorkers(msg.workers);
-        this.#host.showError(`Training: ${msg.message}`);
+        this.#host.errors.show('train', `Training: ${msg.message}`);
         this.#render();
         return;
       default:
@@ -379,13 +459,36 @@ export class TrainPanel {
     else this.#championTimer ??= setTimeout(() => this.#championNow(), wait);
   }
 
+  #championNote(): string {
+    return `${this.#name} with its best brain so far (generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`;
+  }
+
   #championNow(): void {
     if (this.#championTimer !== null) clearTimeout(this.#championTimer);
     this.#championTimer = null;
     const c = this.#champion;
     if (c === null) return;
     this.#championShownAt = performance.now();
-    this.#host.follow(c, `${this.#name} with its best brain so far (generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`);
+    if (c === this.#championShown) {
+      this.#host.show.runNote('train', this.#championNote());
+      return;
+    }
+    if (this.#host.show.runChampion('train', c, this.#championNote())) this.#championShown = c;
+  }
+
+  /** Watch mode: the best brain after generation `generation` swims a full cycle before the next generation. */
+  #watchChampion(generation: number, genome: string): void {
+    const show = this.#host.show;
+    if (!show.showsRun('train')) {
+      this.#send({ type: 'train-watched', generation }); // nobody watches: go on
+      return;
+    }
+    if (genome !== this.#championShown) {
+      if (show.runChampion('train', genome, this.#championNote())) this.#championShown = genome;
+    } else {
+      show.runNote('train', `${this.#championNote()} (unchanged)`);
+    }
+    this.#pacer.wait(generation, watchSteps(genome, this.#host.dt));
   }
 
   #progress(evaluated: number, toEvaluate: number): void {
@@ -401,6 +504,10 @@ export class TrainPanel {
     ui.fields.disabled = active;
     ui.start.disabled = active || this.#starting;
     ui.stop.disabled = !active;
+    ui.chartBox.hidden = this.#view.history.length === 0;
+    ui.showRunBox.hidden = !(active && !this.#host.show.showsRun('train'));
+    ui.resume.disabled = active || !this.#host.ownership.owner;
+    ui.discard.disabled = !this.#host.ownership.owner;
     if (v.phase !== 'idle') {
       ui.generation.textContent = String(v.generation);
       ui.generationsOf.textContent = String(v.generations);
@@ -412,7 +519,9 @@ export class TrainPanel {
           ? 'Starting…'
           : `Press Train to train the creature's brain on the path in ${this.#workers} worker${this.#workers === 1 ? '' : 's'}.`
         : v.phase === 'running'
-          ? `Training generation ${v.generation} of ${v.generations} (lower fitness is better).`
+          ? this.#pacer.waiting !== null
+            ? `Watching generation ${this.#pacer.waiting}'s best brain before generation ${v.generation} (${v.generation} of ${v.generations} done).${this.#saver.note()}`
+            : `Training generation ${v.generation} of ${v.generations} (lower fitness is better).${this.#saver.note()}${this.#host.show.showsRun('train') ? '' : ' The scene shows another creature.'}`
           : v.phase === 'stopped'
             ? `Stopped at generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
             : `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}. Choose another path to see it follow that one.`;

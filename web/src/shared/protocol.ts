@@ -142,6 +142,8 @@ export interface EvolveStartMessage {
   type: 'evolve-start';
   settings: EvolveSettings;
   workers: number;
+  /** Watch mode: hold after each generation until the page says its champion was shown (`evolve-watched`). */
+  watch?: boolean;
 }
 
 /** Page → coordinator: go on with a run saved by `state_json()` (from IndexedDB). */
@@ -149,6 +151,23 @@ export interface EvolveResumeMessage {
   type: 'evolve-resume';
   state: string;
   workers: number;
+  watch?: boolean;
+}
+
+/** Page → coordinator: watch mode on or off for the run under way (off lets a held run go on). */
+export interface EvolveWatchMessage {
+  type: 'evolve-watch';
+  watch: boolean;
+}
+
+/**
+ * Page → coordinator (watch mode): the champion after generation `generation`
+ * (0-based, the one just completed) has been shown for a full swim cycle, so
+ * the next generation may be evaluated. Only pacing: the results never change.
+ */
+export interface EvolveWatchedMessage {
+  type: 'evolve-watched';
+  generation: number;
 }
 
 /** Page → coordinator: hand out no more work; answer `evolve-snapshot` (phase `paused`) once the pool is idle. */
@@ -295,6 +314,8 @@ export interface TrainStartMessage {
   genome: string;
   path: string;
   workers: number;
+  /** Watch mode, as stage 1's (`train-watched`). */
+  watch?: boolean;
 }
 
 /** Page → training coordinator: end the run (the pool's results in flight are dropped). */
@@ -307,6 +328,19 @@ export interface TrainResumeMessage {
   type: 'train-resume';
   state: string;
   workers: number;
+  watch?: boolean;
+}
+
+/** Page → training coordinator: watch mode on or off for the run under way. */
+export interface TrainWatchMessage {
+  type: 'train-watch';
+  watch: boolean;
+}
+
+/** Page → training coordinator (watch mode): the best brain after generation `generation` has been shown; go on. */
+export interface TrainWatchedMessage {
+  type: 'train-watched';
+  generation: number;
 }
 
 /** Where a training run stands. */
@@ -396,12 +430,16 @@ export type Message =
   | EvolveResumeMessage
   | EvolvePauseMessage
   | EvolveContinueMessage
+  | EvolveWatchMessage
+  | EvolveWatchedMessage
   | EvolveSnapshotMessage
   | EvolveProgressMessage
   | EvolveErrorMessage
   | TrainStartMessage
   | TrainStopMessage
   | TrainResumeMessage
+  | TrainWatchMessage
+  | TrainWatchedMessage
   | TrainSnapshotMessage
   | TrainProgressMessage
   | TrainErrorMessage
@@ -418,11 +456,11 @@ export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'follow
 /** What the simulation worker sends. */
 export type FromWorker = Extract<Message, { type: 'loaded' | 'poses' | 'error' }>;
 /** What the page sends the coordinator. */
-export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' | 'pool-fault' }>;
+export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' | 'evolve-watch' | 'evolve-watched' | 'pool-fault' }>;
 /** What the coordinator sends the page. */
 export type FromCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
 /** What the page sends the training coordinator. */
-export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' | 'train-resume' | 'pool-fault' }>;
+export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' | 'train-resume' | 'train-watch' | 'train-watched' | 'pool-fault' }>;
 /** What the training coordinator sends the page. */
 export type FromTrainer = Extract<Message, { type: 'train-snapshot' | 'train-progress' | 'train-error' }>;
 /** What a coordinator sends a pool worker. */
@@ -455,6 +493,8 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'train-start':
     case 'train-stop':
     case 'train-resume':
+    case 'train-watch':
+    case 'train-watched':
     case 'train-snapshot':
     case 'train-progress':
     case 'train-error':
@@ -465,6 +505,8 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'evolve-resume':
     case 'evolve-pause':
     case 'evolve-continue':
+    case 'evolve-watch':
+    case 'evolve-watched':
     case 'evolve-snapshot':
     case 'evolve-progress':
     case 'evolve-error':

@@ -27,6 +27,7 @@ import {
 import { GenerationWork, type Current } from './generation-work';
 import { EvalPool, tellBatch, type Batch } from './pool';
 import { GenerationSchedule } from './schedule';
+import { WatchGate } from './watch-gate';
 
 /** What the coordinator needs of a run (web/src/wasm.ts's `Evolution`). */
 export interface EvolutionLike {
@@ -79,6 +80,8 @@ interface Run {
   phase: EvolvePhase;
   schedule: GenerationSchedule | null;
   cull: number | null;
+  /** Watch mode's hold between generations. */
+  gate: WatchGate;
 }
 
 /** The pool size to use for a requested count: a whole number in [1, MAX_WORKERS]. */
@@ -137,10 +140,16 @@ export class Coordinator {
   fromPage(msg: ToCoordinator): void {
     switch (msg.type) {
       case 'evolve-start':
-        this.#begin('start', msg.workers, () => this.#deps.create(JSON.stringify(msg.settings)));
+        this.#begin('start', msg.workers, msg.watch === true, () => this.#deps.create(JSON.stringify(msg.settings)));
         return;
       case 'evolve-resume':
-        this.#begin('resume', msg.workers, () => this.#deps.restore(msg.state));
+        this.#begin('resume', msg.workers, msg.watch === true, () => this.#deps.restore(msg.state));
+        return;
+      case 'evolve-watch':
+        if (this.#run?.gate.set(msg.watch)) this.#released();
+        return;
+      case 'evolve-watched':
+        if (this.#run?.gate.watched(msg.generation)) this.#released();
         return;
       case 'evolve-pause':
         this.#pause();
@@ -190,7 +199,20 @@ export class Coordinator {
     this.#run = null;
   }
 
-  #begin(during: EvolveErrorSource, workers: number, make: () => EvolutionLike): void {
+  /** Whether a run is held in watch mode, waiting for the page to show the last generation's champion. */
+  get held(): boolean {
+    return this.#run?.gate.held ?? false;
+  }
+
+  /** A run held in watch mode may go on. */
+  #released(): void {
+    const run = this.#run;
+    if (!run || run.phase !== 'running') return;
+    this.#progress();
+    this.#pump();
+  }
+
+  #begin(during: EvolveErrorSource, workers: number, watch: boolean, make: () => EvolutionLike): void {
     let evolution: EvolutionLike;
     let settings: ReturnType<typeof evalSettings>;
     try {
@@ -208,7 +230,7 @@ export class Coordinator {
     }
     this.close();
     this.#runs++;
-    this.#run = { evolution, ...settings, phase: 'running', schedule: null, cull: null };
+    this.#run = { evolution, ...settings, phase: 'running', schedule: null, cull: null, gate: new WatchGate(watch, evolution.generation()) };
     this.#ensurePool(poolSize(workers));
     if (evolution.isDone()) {
       this.#run.phase = 'done';
@@ -278,7 +300,7 @@ export class Coordinator {
   /** Hands out work to every ready worker with room. */
   #pump(): void {
     const run = this.#run;
-    if (!run || run.phase !== 'running' || !run.schedule) return;
+    if (!run || run.phase !== 'running' || !run.schedule || run.gate.held) return;
     this.#pool.pump(
       run.schedule,
       this.#runs,
@@ -310,6 +332,7 @@ export class Coordinator {
         return;
       }
       const pausing = run.phase === 'pausing';
+      run.gate.ended(run.evolution.generation() - 1);
       if (!this.#nextGeneration()) {
         this.#snapshot();
         return;

@@ -23,6 +23,7 @@ import { poolSize } from './coordinator';
 import { GenerationWork, type Current } from './generation-work';
 import { EvalPool, tellBatch, type Batch } from './pool';
 import { GenerationSchedule } from './schedule';
+import { WatchGate } from './watch-gate';
 
 /** What the coordinator needs of a run (web/src/wasm.ts's `Training`). */
 export interface TrainingLike {
@@ -65,6 +66,8 @@ interface Run {
   context: string;
   /** Steps per evaluation in this generation's context. */
   steps: number;
+  /** Watch mode's hold between generations. */
+  gate: WatchGate;
 }
 
 /** `[{"index": i, "report": <the report JSON as the worker sent it>}]`, floats untouched. */
@@ -108,10 +111,16 @@ export class Trainer {
   fromPage(msg: ToTrainer): void {
     switch (msg.type) {
       case 'train-start':
-        this.#start(msg.workers, () => this.#deps.create(JSON.stringify(msg.settings), msg.genome, msg.path), 'Could not start training');
+        this.#start(msg.workers, msg.watch === true, () => this.#deps.create(JSON.stringify(msg.settings), msg.genome, msg.path), 'Could not start training');
         return;
       case 'train-resume':
-        this.#start(msg.workers, () => this.#deps.restore(msg.state), 'Could not resume the saved training');
+        this.#start(msg.workers, msg.watch === true, () => this.#deps.restore(msg.state), 'Could not resume the saved training');
+        return;
+      case 'train-watch':
+        if (this.#run?.gate.set(msg.watch)) this.#released();
+        return;
+      case 'train-watched':
+        if (this.#run?.gate.watched(msg.generation)) this.#released();
         return;
       case 'pool-fault':
         this.#work.fault(msg.worker, msg.fault);
@@ -157,7 +166,18 @@ export class Trainer {
     this.#run = null;
   }
 
-  #start(workers: number, make: () => TrainingLike, failure: string): void {
+  /** Whether a run is held in watch mode, waiting for the page to show the last generation's best brain. */
+  get held(): boolean {
+    return this.#run?.gate.held ?? false;
+  }
+
+  #released(): void {
+    if (this.#run?.phase !== 'running') return;
+    this.#progress();
+    this.#pump();
+  }
+
+  #start(workers: number, watch: boolean, make: () => TrainingLike, failure: string): void {
     let training: TrainingLike;
     try {
       training = make();
@@ -167,7 +187,7 @@ export class Trainer {
     }
     this.close();
     this.#runs++;
-    this.#run = { training, phase: training.isDone() ? 'done' : 'running', schedule: null, context: '', steps: 1 };
+    this.#run = { training, phase: training.isDone() ? 'done' : 'running', schedule: null, context: '', steps: 1, gate: new WatchGate(watch, training.generation()) };
     this.#pool.ensure(poolSize(workers), (n) => this.#deps.spawn(n));
     if (!this.#nextGeneration()) return;
     this.#snapshot();
@@ -210,7 +230,7 @@ export class Trainer {
 
   #pump(): void {
     const run = this.#run;
-    if (!run || run.phase !== 'running' || !run.schedule) return;
+    if (!run || run.phase !== 'running' || !run.schedule || run.gate.held) return;
     this.#pool.pump(
       run.schedule,
       this.#runs,
@@ -244,6 +264,7 @@ export class Trainer {
         this.#stop('the generation ended before every result was back');
         return;
       }
+      run.gate.ended(run.training.generation() - 1);
       if (!this.#nextGeneration()) return;
       this.#snapshot();
     } else {
