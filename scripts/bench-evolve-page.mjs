@@ -16,6 +16,8 @@ runCli(async (argv) => {
   const query = new URLSearchParams(Object.entries(settings).map(([k, v]) => [k, String(v)]));
   if (flags.has('--phase-shift')) query.set('phase_shift', '1');
   if (workers !== null) query.set('workers', String(workers));
+  // Watch mode off: the benchmark times the run, not its showing.
+  query.set('watch', '0');
 
   const problems = [];
   const { page, close } = await openPage({ query: `?${query}`, problems, consoleErrors: false });

@@ -11,7 +11,7 @@
 // public/creatures/<creature>.json --path public/paths/<path>.json ...`.
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { openPage } from '../tests/browser/harness.mjs';
+import { openAdvanced, openPage } from '../tests/browser/harness.mjs';
 import { UsageError, parseFlags, runCli } from './lib/args.mjs';
 import { RUN_FLAGS, runFigures, runFlags, untilDone } from './lib/page-run.mjs';
 import { ROOT } from './lib/proc.mjs';
@@ -30,7 +30,8 @@ runCli(async (argv) => {
   if (!/^[A-Za-z0-9_-]+$/.test(creature) || !existsSync(join(dist, creatureFile))) throw new UsageError('--creature', `${JSON.stringify(creature)} is not a creature in dist/creatures/`);
   const points = JSON.parse(readFileSync(join(dist, 'paths', `${pathName}.json`), 'utf8')).points;
 
-  const query = new URLSearchParams();
+  // Watch mode off: the benchmark times the run, not its showing.
+  const query = new URLSearchParams({ watch: '0' });
   if (workers !== null) query.set('workers', String(workers));
   const problems = [];
   const { page, close } = await openPage({ query: `?${query}`, problems, consoleErrors: false });
@@ -42,6 +43,7 @@ runCli(async (argv) => {
     await page.getByTestId('follow-creature').selectOption(creatureFile);
     await page.getByTestId('path-preset').selectOption(pathName);
     await page.waitForFunction((want) => JSON.stringify(window.__evoswim.path()) === want, JSON.stringify(points), { timeout: 60_000 });
+    await openAdvanced(page);
     for (const [name, value] of Object.entries(settings)) await page.getByTestId(`train-${name}`).fill(String(value));
     await page.getByTestId('train-start').click();
     process.stderr.write(`bench:train:page: ${creature} on ${pathName}, seed ${settings.seed}, population ${settings.population}, ${settings.generations} generations of ${settings.steps} steps\n`);

@@ -6,7 +6,7 @@
 // software (SwiftShader) on the same cores as the workers, so a real GPU
 // does better. Prints one JSON object.
 //   node scripts/fps-page.mjs [--seconds 5] [--workers 2]
-import { openPage } from '../tests/browser/harness.mjs';
+import { openAdvanced, openPage } from '../tests/browser/harness.mjs';
 import { parseFlags, runCli, wholeFlag } from './lib/args.mjs';
 
 runCli(async (argv) => {
@@ -14,7 +14,7 @@ runCli(async (argv) => {
   const seconds = wholeFlag(flags, '--seconds', 5);
   const workers = wholeFlag(flags, '--workers', 2);
   const [width, height] = (process.env.FPS_VIEWPORT ?? '1280x800').split('x').map(Number);
-  const { page, close } = await openPage({ width, height, query: `?workers=${workers}`, consoleErrors: false });
+  const { page, close } = await openPage({ width, height, query: `?workers=${workers}&watch=0`, consoleErrors: false });
   try {
     await page.waitForFunction(() => window.__evoswim.steps() > 20, null, { timeout: 60_000 });
     const fps = () =>
@@ -33,6 +33,7 @@ runCli(async (argv) => {
         seconds * 1000,
       );
     const idle = await fps();
+    await openAdvanced(page);
     for (const [k, v] of Object.entries({ seed: 1, population: 100, generations: 100, steps: 500 })) await page.getByTestId(`evolve-${k}`).fill(String(v));
     await page.getByTestId('evolve-start').click();
     await page.waitForFunction(() => window.__evoswim.evolution().phase === 'running', null, { timeout: 60_000 });

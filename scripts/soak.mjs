@@ -7,7 +7,7 @@
 // collection (Chrome DevTools Protocol). Prints one JSON object.
 //   node scripts/soak.mjs [--generations 1000] [--population 10] [--steps 20] [--workers 2] [--seed 1]
 // Run `npm run build` first.
-import { openPage } from '../tests/browser/harness.mjs';
+import { openAdvanced, openPage } from '../tests/browser/harness.mjs';
 import { parseFlags, runCli, wholeFlag } from './lib/args.mjs';
 import { RUN_FLAGS } from './lib/page-run.mjs';
 
@@ -16,10 +16,11 @@ const DEFAULTS = { generations: 1000, population: 10, steps: 20, workers: 2, see
 runCli(async (argv) => {
   const flags = parseFlags(argv, Object.keys(DEFAULTS).map((k) => `--${k}`));
   const o = Object.fromEntries(Object.entries(DEFAULTS).map(([k, v]) => [k, wholeFlag(flags, `--${k}`, v, RUN_FLAGS[`--${k}`])]));
-  const { browser, page, close } = await openPage({ query: `?workers=${o.workers}`, consoleErrors: false });
+  const { browser, page, close } = await openPage({ query: `?workers=${o.workers}&watch=0`, consoleErrors: false });
   try {
     const cdp = await browser.context.newCDPSession(page);
     await page.waitForFunction(() => !document.querySelector('[data-testid="evolve-start"]').disabled, null, { timeout: 60_000 });
+    await openAdvanced(page);
     for (const k of ['seed', 'population', 'generations', 'steps']) await page.getByTestId(`evolve-${k}`).fill(String(o[k]));
 
     const heap = async () => {

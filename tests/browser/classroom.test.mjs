@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { after, before, describe, it } from 'node:test';
 import { PNG } from 'pngjs';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 
 const PNG_MAGIC = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
 
@@ -44,15 +44,16 @@ describe('the classroom controls in Chromium', () => {
     await settle();
   }
 
-  /** Waits until the step count has not changed for 400 ms; returns it. */
+  /** Waits until no frame request is in flight (none is sent while paused); returns the steps. */
   async function settle() {
-    let before = await steps();
-    for (;;) {
-      await page.waitForTimeout(400);
-      const now = await steps();
-      if (now === before) return now;
-      before = now;
-    }
+    await waitFor('no frame request in flight', () => !window.__evoswim.inFlight());
+    return steps();
+  }
+
+  /** Waits for `n` more animation frames: what would have moved, had anything been asked for. */
+  async function frames(n) {
+    const f0 = await hook('frames');
+    await waitFor(`${n} frames`, ([f, k]) => window.__evoswim.frames() >= f + k, [f0, n]);
   }
 
   async function download(testid) {
@@ -72,19 +73,21 @@ describe('the classroom controls in Chromium', () => {
     await pause();
     assert.equal(await page.getByRole('button', { name: 'Play', exact: true }).count(), 1, 'the Pause button offers Play');
     const held = await steps();
-    await page.waitForTimeout(600);
+    await frames(30);
     assert.equal(await steps(), held, 'steps advanced while paused');
 
     await page.keyboard.press('.');
     await waitFor('one step', (s) => window.__evoswim.steps() === s + 1, held);
-    await page.waitForTimeout(600);
+    await settle();
+    await frames(30);
     assert.equal(await steps(), held + 1, 'a single step took more than one step');
 
     // The Step button, from the keyboard.
     await page.getByTestId('step').focus();
     await page.keyboard.press('Enter');
     await waitFor('a second step', (s) => window.__evoswim.steps() === s + 2, held);
-    await page.waitForTimeout(400);
+    await settle();
+    await frames(20);
     assert.equal(await steps(), held + 2);
     assert.equal((await hook('playback')).paused, true);
   });
@@ -116,12 +119,13 @@ describe('the classroom controls in Chromium', () => {
   it('keeps the shortcuts out of text fields', async () => {
     await pause();
     const held = await steps();
+    await openAdvanced(page);
     const seed = page.getByTestId('evolve-seed');
     await seed.focus();
     await page.keyboard.press('.');
     await page.keyboard.press(']');
     await page.keyboard.press('Space');
-    await page.waitForTimeout(500);
+    await frames(30);
     assert.equal(await steps(), held, '. in a number field stepped the simulation');
     assert.deepEqual(await hook('playback'), { speed: 1, paused: true });
     await seed.fill('1');
@@ -215,12 +219,13 @@ describe('the classroom controls in Chromium', () => {
   });
 
   it("keeps stage 1's chart after a tiny run and exports it as CSV (Figure 11)", async () => {
+    await openAdvanced(page);
     await page.getByTestId('evolve-population').fill('4');
     await page.getByTestId('evolve-generations').fill('2');
     await page.getByTestId('evolve-steps').fill('20');
     await page.getByTestId('evolve-start').click();
     await waitFor('stage 1 is done', () => window.__evoswim.evolution().phase === 'done', undefined, 120_000);
-    await page.waitForTimeout(500);
+    await frames(5);
     const v = await hook('evolution');
     assert.equal(v.chartPoints, 2);
     assert.equal(await page.getByTestId('fitness-chart').isVisible(), true, 'the chart is hidden after the run');
@@ -240,7 +245,7 @@ describe('the classroom controls in Chromium', () => {
     await page.getByTestId('train-steps').fill('20');
     await page.getByTestId('train-start').click();
     await waitFor('stage 2 is done', () => window.__evoswim.training().phase === 'done', undefined, 120_000);
-    await page.waitForTimeout(500);
+    await frames(5);
     const v = await hook('training');
     assert.equal(v.chartPoints, 2);
     assert.equal(await page.getByTestId('train-chart').isVisible(), true, 'the chart is hidden after the run');

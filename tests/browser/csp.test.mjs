@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT } from './paths.mjs';
 
 /** The policy the README recommends; the page must need nothing more. */
@@ -85,6 +85,7 @@ describe('the page under a strict Content-Security-Policy in Chromium', () => {
 
   it('runs stage 1 in its workers to the end', async () => {
     await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+    await openAdvanced(page);
     for (const [k, v] of Object.entries({ seed: 3, population: 6, generations: 3, steps: 60 })) await page.getByTestId(`evolve-${k}`).fill(String(v));
     await page.getByTestId('evolve-start').click();
     await waitFor('the run is done', () => window.__evoswim.evolution().phase === 'done');

@@ -2,6 +2,7 @@
 // can run, compared bit for bit.
 //
 //                     native 1 thread | native 2 threads | wasm under Node | page, 1 worker | page, 2 workers
+//                                                                           (watch mode on)  (watch mode off)
 //   random creatures  swim JSON (fitness, distance, final_com): native == wasm, byte for byte
 //   stage 1 (evolve)  history (best, mean of every generation) and champion genome
 //   stage 2 (train)   history (best, mean, survivors, checktime) and champion brain
@@ -17,6 +18,7 @@ import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { evolveWasm, trainWasm } from '../../scripts/lib/ga-wasm.mjs';
 import { launch } from './chromium.mjs';
+import { openAdvanced } from './harness.mjs';
 import { serve } from './server.mjs';
 import { ROOT, DIST, NATIVE } from './paths.mjs';
 
@@ -101,7 +103,9 @@ describe('the determinism matrix', () => {
       const problems = [];
       page.on('pageerror', (e) => problems.push(e.message));
       try {
-        await page.goto(`${server.url}?workers=${workers}`, { waitUntil: 'load' });
+        // One worker with watch mode on (each generation waits for its champion to be shown), two with it off:
+        // watching changes only the pace of a run, never a result.
+        await page.goto(`${server.url}?workers=${workers}&watch=${workers === 1 ? 1 : 0}`, { waitUntil: 'load' });
         const waitFor = async (what, fn) => {
           try {
             await page.waitForFunction(fn, null, { timeout: 180_000, polling: 100 });
@@ -111,6 +115,7 @@ describe('the determinism matrix', () => {
           }
         };
         await waitFor('ready', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+        await openAdvanced(page);
         for (const k of ['seed', 'population', 'generations', 'steps']) await page.getByTestId(`evolve-${k}`).fill(String(EVOLVE[k]));
         await page.getByTestId('evolve-start').click();
         await waitFor('evolution ends', () => window.__evoswim.evolution().phase === 'done');

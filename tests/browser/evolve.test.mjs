@@ -10,14 +10,15 @@ import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT, NATIVE } from './paths.mjs';
 
-// So many generations (the form's maximum) that no machine finishes them while
-// the test pauses, reloads and resumes: a run of 100 took 3 s on a fast CI
-// machine and ended before the second pause. The native check below runs only
-// as many generations as the page did.
-const SETTINGS = { seed: 1, population: 10, generations: 100_000, steps: 2000 };
+// Watch mode (the page's default) shows each generation's champion for at
+// least 2 s of simulated time before the next generation is evaluated, so a
+// run of 30 generations lasts at least a minute of playback however fast the
+// machine: the test pauses, reloads and resumes well inside it. The native
+// check below runs as many generations as the page did.
+const SETTINGS = { seed: 1, population: 10, generations: 30, steps: 300 };
 
 describe('stage 1 evolution in Chromium', () => {
   let server;
@@ -75,6 +76,8 @@ describe('stage 1 evolution in Chromium', () => {
   it('evolves with the settings typed in, shows the figures and the chart, and pauses', async () => {
     await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
     assert.equal(await page.getByTestId('evolve-resume').isVisible(), false, 'a fresh profile offers no saved run');
+    assert.equal(await page.getByTestId('evolve-watch').isChecked(), true, 'watch mode is on by default');
+    await openAdvanced(page);
     await page.getByLabel('seed', { exact: true }).fill(String(SETTINGS.seed));
     await page.getByLabel('population', { exact: true }).fill(String(SETTINGS.population));
     await page.getByLabel('generations', { exact: true }).fill(String(SETTINGS.generations));
@@ -87,8 +90,8 @@ describe('stage 1 evolution in Chromium', () => {
     assert.equal(await pause.textContent(), 'Pause evolution');
     await pause.focus();
     await page.keyboard.press('Enter');
-    // The label changes when the coordinator answers that it is pausing.
-    await waitFor('the button offers to continue', () => document.querySelector('[data-testid="evolve-pause"]').textContent === 'Continue evolution', undefined, 30_000);
+    // The button answers at once, before the coordinator has.
+    assert.equal(await pause.textContent(), 'Continue evolution');
     assert.equal(await pause.getAttribute('aria-pressed'), 'true');
     // Paused once the evaluations in flight are back, and the state is in IndexedDB.
     await waitFor('paused and saved', () => {
@@ -96,8 +99,10 @@ describe('stage 1 evolution in Chromium', () => {
       return v.phase === 'paused' && v.saved?.phase === 'paused' && v.saved.generation === v.generation;
     });
     pausedAt = await generation();
-    assert.ok(pausedAt >= 2, `paused at generation ${pausedAt}`);
-    await page.waitForTimeout(800);
+    assert.ok(pausedAt >= 2 && pausedAt < SETTINGS.generations, `paused at generation ${pausedAt}`);
+    // Unpaused, 80 more steps of the scene would have let at least one more generation through.
+    const s0 = await page.evaluate(() => window.__evoswim.steps());
+    await waitFor('80 steps of the scene', (s) => window.__evoswim.steps() >= s + 80, s0);
     assert.equal(await generation(), pausedAt, 'the generation went on while paused');
 
     const v = await evolution();
@@ -140,18 +145,26 @@ describe('stage 1 evolution in Chromium', () => {
 
     await resume.focus();
     await page.keyboard.press('Enter');
-    const seen = [];
     await waitFor(
       'the generation goes on after resuming',
       (k) => Number(document.querySelector('[data-testid="generation"]').textContent) >= k,
       pausedAt + 2,
     );
-    for (let i = 0; i < 5; i++) {
-      seen.push(await generation());
-      await page.waitForTimeout(50);
-    }
+    // It only goes forward: sampled over 10 frames of the page.
+    const seen = await page.evaluate(
+      () =>
+        new Promise((resolve) => {
+          const out = [];
+          const tick = () => {
+            out.push(Number(document.querySelector('[data-testid="generation"]').textContent));
+            if (out.length < 10) requestAnimationFrame(tick);
+            else resolve(out);
+          };
+          tick();
+        }),
+    );
     assert.ok(
-      seen.every((g) => g >= pausedAt + 2),
+      seen.every((g, i) => g >= pausedAt + 2 && (i === 0 || g >= seen[i - 1])),
       `generations seen after resuming: ${seen}`,
     );
     assert.equal(await resume.isVisible(), false);
@@ -212,6 +225,7 @@ describe('stage 1 evolution in Chromium', () => {
     // Still usable: discard it, then a short run goes to the end.
     await page.getByTestId('evolve-discard').click();
     assert.equal(await page.getByTestId('evolve-resume').isVisible(), false);
+    await openAdvanced(page);
     await page.getByLabel('generations', { exact: true }).fill('2');
     await page.getByTestId('evolve-start').click();
     await waitFor('a short run finishes', () => window.__evoswim.evolution().phase === 'done');
@@ -241,6 +255,7 @@ describe('stage 1 evolution in Chromium', () => {
     try {
       await page.reload({ waitUntil: 'load' });
       await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+      await openAdvanced(page);
       await page.getByLabel('population', { exact: true }).fill('10');
       await page.getByLabel('generations', { exact: true }).fill('2');
       await page.getByLabel('steps per evaluation', { exact: true }).fill('60');

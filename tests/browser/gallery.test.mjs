@@ -16,7 +16,7 @@ import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { PNG } from 'pngjs';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT, NATIVE } from './paths.mjs';
 
 const SCREENSHOT = process.env.EVOSWIM_SCREENSHOT ? resolve(ROOT, process.env.EVOSWIM_SCREENSHOT) : join(ROOT, 'test-results', 'screenshot.png');
@@ -84,13 +84,8 @@ describe('the gallery, export and import in Chromium', () => {
     await waitSteps(minSteps);
     await page.getByTestId('pause').click();
     assert.equal(await page.getByTestId('pause').getAttribute('aria-pressed'), 'true');
-    let last = -1;
-    for (;;) {
-      await page.waitForTimeout(400);
-      const s = await hook('steps');
-      if (s === last) return s;
-      last = s;
-    }
+    await waitFor('no frame request in flight', () => !window.__evoswim.inFlight());
+    return hook('steps');
   }
 
   async function play() {
@@ -121,9 +116,8 @@ describe('the gallery, export and import in Chromium', () => {
     // It swims: steps advance and the centre of mass moves.
     const c0 = await hook('com');
     const s0 = await hook('steps');
-    await page.waitForTimeout(1500);
+    await waitSteps(s0 + 20);
     const c1 = await hook('com');
-    assert.ok((await hook('steps')) >= s0 + 5);
     assert.ok(Math.hypot(c1[0] - c0[0], c1[1] - c0[1], c1[2] - c0[2]) > 1e-3, `com ${c0} -> ${c1}`);
     assert.equal(await errorText(), '');
     // Every file came from under the sub-path, and was served.
@@ -141,7 +135,7 @@ describe('the gallery, export and import in Chromium', () => {
   });
 
   it('saves a screenshot of the page, the scene drawn in it', async () => {
-    await page.waitForTimeout(1500); // a second or two more of swimming
+    await waitSteps((await hook('steps')) + 30); // a second or two more of swimming
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     writeFileSync(SCREENSHOT, await page.screenshot());
     const png = PNG.sync.read(readFileSync(SCREENSHOT));
@@ -168,7 +162,22 @@ describe('the gallery, export and import in Chromium', () => {
       seen.push(await page.evaluate(() => document.activeElement?.getAttribute('data-testid') ?? document.activeElement?.id ?? ''));
     }
     for (const id of ['gallery-item', 'export-genome', 'share-link', 'import-genome', 'follow-camera']) assert.ok(seen.includes(id), `${id} not reached by Tab: ${seen.join(', ')}`);
-    assert.equal(seen.filter((s) => s === 'gallery-item').length, MANIFEST.items.length);
+    // The gallery is one Tab stop; the arrow keys move along it, End to the last.
+    assert.equal(seen.filter((s) => s === 'gallery-item').length, 1);
+    const stop = page.locator('[data-testid="gallery-item"][tabindex="0"]');
+    assert.equal(await stop.count(), 1, 'one gallery item is the Tab stop');
+    await stop.focus();
+    const at = () => page.evaluate(() => document.activeElement?.dataset.id);
+    const ids = MANIFEST.items.map((i) => i.id);
+    const start = ids.indexOf(await at());
+    if (start < ids.length - 1) {
+      await page.keyboard.press('ArrowRight');
+      assert.equal(await at(), ids[start + 1]);
+    }
+    await page.keyboard.press('End');
+    assert.equal(await at(), ids[ids.length - 1]);
+    await page.keyboard.press('Home');
+    assert.equal(await at(), ids[0]);
     // Names: buttons by their text, the file input and the toggle by their labels.
     for (const i of MANIFEST.items) assert.equal(await page.getByRole('button', { name: i.name, exact: true }).count(), 1);
     assert.equal(await page.getByRole('button', { name: 'Export genome' }).getAttribute('data-testid'), 'export-genome');
@@ -208,18 +217,37 @@ describe('the gallery, export and import in Chromium', () => {
     await toggle.focus();
     await page.keyboard.press('Space');
     assert.equal(await toggle.isChecked(), false);
-    await page.waitForTimeout(300);
-    const cam0 = await hook('camera');
+    // The camera's easing has settled once two frames in a row leave it where it is.
+    const still = () =>
+      page.evaluate(
+        () =>
+          new Promise((resolve) => {
+            let last = window.__evoswim.camera().join();
+            const tick = () => {
+              const now = window.__evoswim.camera().join();
+              if (now === last) resolve(window.__evoswim.camera());
+              else {
+                last = now;
+                requestAnimationFrame(tick);
+              }
+            };
+            requestAnimationFrame(tick);
+          }),
+      );
+    const cam0 = await still();
     const com0 = await hook('com');
-    await page.waitForTimeout(2000);
-    const com1 = await hook('com');
-    assert.ok(moved(com0, com1) > 0.05, `the follower moved only ${moved(com0, com1)} m`);
+    await waitFor('the follower swims on', (c) => {
+      const d = window.__evoswim.com();
+      return Math.hypot(d[0] - c[0], d[1] - c[1], d[2] - c[2]) > 0.1;
+    }, com0);
     assert.ok(moved(cam0, await hook('camera')) < 1e-6, 'the camera moved with follow camera off');
     await page.keyboard.press('Space');
     assert.equal(await toggle.isChecked(), true);
     const cam1 = await hook('camera');
-    await page.waitForTimeout(2000);
-    assert.ok(moved(cam1, await hook('camera')) > 0.05, 'the camera stayed put with follow camera on');
+    await waitFor('the camera follows', (c) => {
+      const d = window.__evoswim.camera();
+      return Math.hypot(d[0] - c[0], d[1] - c[1], d[2] - c[2]) > 0.05;
+    }, cam1);
   });
 
   let exported = null;
@@ -319,6 +347,7 @@ describe('the gallery, export and import in Chromium', () => {
     }
     // Evolution still starts and goes on.
     await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+    await openAdvanced(page);
     await page.getByLabel('population', { exact: true }).fill('6');
     await page.getByLabel('generations', { exact: true }).fill('3');
     await page.getByLabel('steps per evaluation', { exact: true }).fill('20');

@@ -72,10 +72,10 @@ describe('the page in Chromium', () => {
     const error = page.getByTestId('error');
     check(() => assert.deepEqual(unexpected(), []));
     assert.equal(await error.isHidden(), true, `error shown: ${await error.textContent()}`);
-    // Evaluation workers for stage 1: one per core, at least one.
+    // Evaluation workers for stage 1: one per core less one left for the page, at least one.
     const workers = Number((await page.getByTestId('workers').textContent())?.trim());
     const cores = await page.evaluate(() => navigator.hardwareConcurrency);
-    assert.equal(workers, Math.max(1, Math.min(16, cores)));
+    assert.equal(workers, Math.max(1, Math.min(16, cores - 1)));
     const parts = Number(await page.getByTestId('body-parts').textContent());
     assert.ok(parts >= 3 && parts <= 10, `body parts ${parts}`);
     const note = (await page.getByTestId('creature-note').textContent()) ?? '';
@@ -92,7 +92,8 @@ describe('the page in Chromium', () => {
     const steps0 = await page.evaluate(() => window.__evoswim.steps());
     const first = await canvas.screenshot();
     if (SHOT) writeFileSync(SHOT, first);
-    await page.waitForTimeout(1200);
+    // A second of swimming: 20 fixed steps of 0.05 s.
+    await waitForSteps(steps0 + 20);
     const second = await canvas.screenshot();
     const com1 = await page.evaluate(() => window.__evoswim.com());
     const steps1 = await page.evaluate(() => window.__evoswim.steps());
@@ -107,9 +108,8 @@ describe('the page in Chromium', () => {
       assert.ok(a.warm >= a.pixels * 0.002, `only ${a.warm} of ${a.pixels} pixels look like the creature`);
       assert.ok(b.warm >= b.pixels * 0.002, `only ${b.warm} of ${b.pixels} creature pixels in the second frame`);
       const changed = changedPixels(a, b);
-      assert.ok(changed >= 50, `only ${changed} pixels changed in 1.2 s: is it moving?`);
-      // Simulated time tracks wall time: about 24 steps in 1.2 s at dt 0.05.
-      assert.ok(steps1 - steps0 >= 5, `only ${steps1 - steps0} steps in 1.2 s`);
+      assert.ok(changed >= 50, `only ${changed} pixels changed in 20 steps: is it moving?`);
+      assert.ok(steps1 - steps0 >= 20, `only ${steps1 - steps0} steps`);
       assert.ok(com0.every(Number.isFinite) && com1.every(Number.isFinite), `com ${com0} → ${com1}`);
       const moved = Math.hypot(com1[0] - com0[0], com1[1] - com0[1], com1[2] - com0[2]);
       assert.ok(moved > 1e-6, `the centre of mass did not move (${com0} → ${com1})`);
@@ -122,9 +122,11 @@ describe('the page in Chromium', () => {
     await page.keyboard.press('Enter');
     const play = page.getByRole('button', { name: 'Play', exact: true });
     assert.equal(await play.getAttribute('aria-pressed'), 'true');
-    await page.waitForTimeout(300); // a request in flight may still land
+    // A request in flight may still land; then nothing moves however many frames are drawn.
+    await waitFor('no frame request in flight', () => !window.__evoswim.inFlight());
     const held = await page.evaluate(() => window.__evoswim.steps());
-    await page.waitForTimeout(700);
+    const frames = await page.evaluate(() => window.__evoswim.frames());
+    await waitFor('30 frames drawn while paused', (f) => window.__evoswim.frames() >= f + 30, frames);
     assert.equal(await page.evaluate(() => window.__evoswim.steps()), held, 'steps advanced while paused');
 
     await play.focus();

@@ -10,14 +10,15 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT, NATIVE } from './paths.mjs';
 
-// Both long enough that faults and reloads land mid-run, on a fast machine too:
-// the faults are injected at generation 1 or later, and a run of 30 generations
-// here takes under a second in the page.
-const EVOLVE = { seed: 4, population: 12, generations: 80, steps: 1000 };
-const TRAIN = { seed: 3, population: 8, generations: 80, steps: 1000 };
+// Faults and reloads land mid-run by construction, not by luck: in watch mode
+// (the page's default) a run waits after each generation until its champion has
+// been shown for a swim cycle, so with the scene paused it holds at a generation
+// boundary for as long as the test needs.
+const EVOLVE = { seed: 4, population: 12, generations: 6, steps: 1000 };
+const TRAIN = { seed: 3, population: 8, generations: 5, steps: 600 };
 
 function native(args) {
   assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);
@@ -50,7 +51,18 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
   });
 
   async function fill(prefix, settings) {
+    await openAdvanced(page);
     for (const [k, v] of Object.entries(settings)) await page.getByTestId(`${prefix}-${k}`).fill(String(v));
+  }
+
+  /** Pauses the scene, and waits until the run of `stage` is held at a generation boundary, its champion on show. */
+  async function holdAtBoundary(stage) {
+    if (!(await page.evaluate(() => window.__evoswim.playback().paused))) await page.getByTestId('pause').click();
+    await waitFor(`the ${stage} run holds after a generation`, (hook) => window.__evoswim[hook]().watching !== null, stage === 'evolve' ? 'evolution' : 'training');
+  }
+
+  async function play() {
+    if (await page.evaluate(() => window.__evoswim.playback().paused)) await page.getByTestId('pause').click();
   }
 
   it('stage 1: a crashed and a hung worker are replaced, and the run equals the native one', async () => {
@@ -58,15 +70,19 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
     await fill('evolve', EVOLVE);
     await page.getByTestId('evolve-start').click();
     await waitFor('generation 1', () => window.__evoswim.evolution().generation >= 1);
+    await holdAtBoundary('evolve');
+    const heldAt = (await page.evaluate(() => window.__evoswim.evolution())).generation;
+    assert.ok(heldAt < EVOLVE.generations, `held at generation ${heldAt}`);
     // Both workers fail on their next batch: one dies, one never answers.
     await page.evaluate(() => {
       window.__evoswim.fault('evolve', 0, 'crash');
       window.__evoswim.fault('evolve', 1, 'hang');
     });
+    await play();
     await waitFor('a replaced worker is reported', () => /took its place/.test(document.querySelector('[data-testid="error"]').textContent));
+    const error = await page.getByTestId('error').textContent();
     await waitFor('the run ends', () => window.__evoswim.evolution().phase === 'done');
     const view = await page.evaluate(() => window.__evoswim.evolution());
-    const error = await page.getByTestId('error').textContent();
     // The last of the two reports (the error event's text says "Uncaught Error: injected crash").
     assert.match(error, /failed: (Uncaught Error: )?(injected crash|it stopped answering \(hung\)); a new one took its place and its work is redone/);
     assert.equal(view.workers, 2, 'both workers are back');
@@ -99,6 +115,14 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
       const t = window.__evoswim.training();
       return t.phase === 'running' && t.stored !== null && t.stored >= 1;
     });
+    // Held between generations, so the reload or the crash lands mid-run.
+    await holdAtBoundary('train');
+    await waitFor('the generation held at is saved', () => {
+      const t = window.__evoswim.training();
+      return t.stored === t.generation;
+    });
+    const t = await page.evaluate(() => window.__evoswim.training());
+    assert.ok(t.phase === 'running' && t.generation < TRAIN.generations, `training at generation ${t.generation}, ${t.phase}`);
   }
 
   async function resumeTraining(expected) {

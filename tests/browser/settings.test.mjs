@@ -13,7 +13,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT, NATIVE } from './paths.mjs';
 
 /** A tiny stage-1 run. */
@@ -26,7 +26,7 @@ describe('the settings and explain panels in Chromium', () => {
   const problems = [];
 
   before(async () => {
-    ({ server, page, close } = await openPage({ width: 1280, height: 860, problems }));
+    ({ server, page, close } = await openPage({ width: 1280, height: 860, query: '?watch=0', problems }));
   });
 
   after(() => close?.());
@@ -38,6 +38,7 @@ describe('the settings and explain panels in Chromium', () => {
 
   /** The text input of a panel control, its folder opened first. */
   async function control(testid, tag = 'input') {
+    await openAdvanced(page);
     await page.evaluate((id) => {
       let el = document.querySelector(`[data-testid="${id}"]`);
       while (el) {
@@ -66,6 +67,7 @@ describe('the settings and explain panels in Chromium', () => {
   }
 
   async function reset() {
+    await openAdvanced(page);
     await page.locator('[data-testid="settings-reset"] button').click();
     await waitFor('back to the paper', () => window.__evoswim.settings().paper && window.__evoswim.settings().checked);
   }
@@ -74,6 +76,7 @@ describe('the settings and explain panels in Chromium', () => {
   async function evolve(extra = {}) {
     await waitFor('Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
     const s = { ...TINY, ...extra };
+    await openAdvanced(page);
     await page.getByTestId('evolve-population').fill(String(s.population));
     await page.getByTestId('evolve-generations').fill(String(s.generations));
     await page.getByTestId('evolve-steps').fill(String(s.steps));
@@ -97,6 +100,9 @@ describe('the settings and explain panels in Chromium', () => {
   }
 
   it('shows the settings panel, labelled and keyboard-reachable, with the paper’s values', async () => {
+    // Closed at first, under "Advanced settings", below the two steps.
+    assert.equal(await page.getByTestId('advanced').evaluate((d) => d.open), false);
+    await openAdvanced(page);
     const panel = page.getByTestId('settings');
     await panel.waitFor({ state: 'visible' });
     assert.ok(await panel.locator('.lil-gui').count(), 'no lil-gui panel');
@@ -343,6 +349,7 @@ describe('the settings and explain panels in Chromium', () => {
   });
 
   it('changes what stage 2 does: k1, k2, k3', async () => {
+    await openAdvanced(page);
     await page.getByTestId('train-population').fill('4');
     await page.getByTestId('train-generations').fill('1');
     await page.getByTestId('train-steps').fill('60');
@@ -371,6 +378,7 @@ describe('the settings and explain panels in Chromium', () => {
     await setControl('settings-ranges-radius-max', 0.25);
     await setDrag('printed');
     await page.reload({ waitUntil: 'load' });
+    await openAdvanced(page);
     await page.getByTestId('settings').waitFor({ state: 'visible' });
     let v = await view();
     assert.deepEqual(v.settings.ranges.radius, [0.1, 0.25]);

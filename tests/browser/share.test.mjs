@@ -12,7 +12,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { deflateRawSync } from 'node:zlib';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT, NATIVE } from './paths.mjs';
 
 const publicFile = (p) => join(ROOT, 'public', p);
@@ -111,13 +111,8 @@ describe('share links in Chromium', () => {
       assert.equal(await hook(other, 'mode'), 'swim');
       assert.equal(canonical(await hook(other, 'genome')), canonical(read(item.file)));
       await other.getByTestId('pause').click();
-      let steps = -1;
-      for (;;) {
-        await other.waitForTimeout(400);
-        const s = await hook(other, 'steps');
-        if (s === steps) break;
-        steps = s;
-      }
+      await waitFor(other, 'no frame request in flight', () => !window.__evoswim.inFlight());
+      const steps = await hook(other, 'steps');
       const m = await hook(other, 'measured');
       assert.equal(m.steps, steps);
       assert.ok(existsSync(NATIVE), `${NATIVE} is missing: run \`cargo build --release\``);
@@ -167,8 +162,8 @@ describe('share links in Chromium', () => {
           location.hash = h;
         }, hash);
         if (expected === null) {
-          // Not a share link at all: nothing happens.
-          await other.waitForTimeout(500);
+          // Not a share link at all: nothing happens, while the page goes on.
+          await waitFor(other, `the page goes on after ${what}`, (s) => window.__evoswim.steps() >= s + 10, s0);
           assert.equal(await errorOf(other), '', what);
         } else {
           await waitFor(other, `${what} refused`, () => !document.querySelector('[data-testid="error"]').hidden, undefined, 20_000);
@@ -184,6 +179,7 @@ describe('share links in Chromium', () => {
       }
 
       await waitFor(other, 'Evolve is enabled', () => !document.querySelector('[data-testid="evolve-start"]').disabled);
+      await openAdvanced(other);
       await other.getByLabel('population', { exact: true }).fill('6');
       await other.getByLabel('generations', { exact: true }).fill('3');
       await other.getByLabel('steps per evaluation', { exact: true }).fill('20');

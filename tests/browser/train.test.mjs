@@ -6,7 +6,7 @@
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 
 const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
 
@@ -31,6 +31,7 @@ describe('stage 2: the path editor and training in Chromium', () => {
     await page.getByTestId('path-preset').selectOption('spiral');
     await waitFor('the spiral replaces it', () => window.__evoswim.path().length === 49);
     assert.equal(await page.getByTestId('path-points').locator('li').count(), 49);
+    await page.getByRole('button', { name: 'select point 2', exact: true }).click();
     const first = await page.getByLabel('point 2 x (m)').inputValue();
     assert.match(first, /^-?\d/);
   });
@@ -38,6 +39,7 @@ describe('stage 2: the path editor and training in Chromium', () => {
   it('adds, moves and deletes points, keyboard included', async () => {
     await page.getByTestId('path-add').click();
     await waitFor('a point is added', () => window.__evoswim.path().length === 50);
+    await page.getByRole('button', { name: 'select point 2', exact: true }).click();
     await page.getByLabel('point 2 y (m)').fill('1.25');
     await page.getByLabel('point 2 y (m)').press('Enter');
     await page.getByLabel('point 2 y (m)').blur();
@@ -66,6 +68,7 @@ describe('stage 2: the path editor and training in Chromium', () => {
   it('trains on the spiral: generation advances and the target moves', async () => {
     await page.getByTestId('path-preset').selectOption('spiral');
     await waitFor('the spiral loads', () => window.__evoswim.path().length === 49);
+    await openAdvanced(page);
     for (const [name, value] of Object.entries(SETTINGS)) await page.getByTestId(`train-${name}`).fill(String(value));
     await page.getByTestId('train-start').click();
     await waitFor('the creature is set on the path', () => window.__evoswim.mode() === 'follow' && window.__evoswim.target() !== null);

@@ -498,8 +498,10 @@ export class EvolvePanel {
       case 'evolve-error': {
         this.#view.workers = msg.workers;
         if (msg.during === 'resume') this.#resuming = false;
+        if (msg.during === 'start' || msg.during === 'resume') this.#host.show.runCancelled('evolve');
         const what = msg.during === 'resume' ? 'Could not resume the saved run' : msg.during === 'start' ? 'Could not start evolution' : 'Evolution';
-        this.#host.errors.show('evolve', `${what}: ${msg.message}`);
+        // A run refused at its start is refused for its settings: a later good check of them clears the line.
+        this.#host.errors.show(msg.during === 'start' ? 'settings' : 'evolve', `${what}: ${msg.message}`);
         this.#render();
         return;
       }

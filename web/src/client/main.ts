@@ -196,6 +196,8 @@ const genomes = new GenomePanel(
 if (import.meta.env.MODE === 'test') {
   installTestHooks({
     steps: () => sim.steps,
+    frames: () => sim.frames,
+    inFlight: () => sim.inFlight,
     com: () => sim.com,
     running: () => !playback.paused,
     genome: () => show.loaded,

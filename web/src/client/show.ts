@@ -123,11 +123,21 @@ export class ShowController {
     return true;
   }
 
-  /** A run of `stage` starts (or resumes) and takes the scene: `genome` swims until its first champion comes. */
+  /**
+   * A run of `stage` starts (or resumes) and takes the scene: `genome` swims
+   * until its first champion comes (null: the creature shown swims on meanwhile).
+   */
   runStarted(stage: RunStage, genome: string | null, note: string): void {
     if (genome !== null && stage === 'train' && !this.#startFollow(genome)) return;
-    this.#set({ kind: 'run', stage, genome, note });
+    this.#set({ kind: 'run', stage, genome: genome ?? this.#loaded, note });
     if (genome !== null && stage === 'evolve') this.#load({ type: 'load', genome, dt: DT });
+  }
+
+  /** A run of `stage` could not start: the creature shown stays, as a plain swimmer or follower. */
+  runCancelled(stage: RunStage): void {
+    const s = this.#showing;
+    if (s.kind !== 'run' || s.stage !== stage || s.genome === null) return;
+    this.#set(stage === 'train' ? { kind: 'following', genome: s.genome, note: s.note } : { kind: 'swimming', genome: s.genome, note: s.note, origin: { kind: 'checked' } });
   }
 
   /** The run of `stage` has a new champion: shown if the scene shows that run; false (not shown) otherwise. */

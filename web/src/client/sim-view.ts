@@ -46,6 +46,8 @@ export class SimView {
   #driving = false;
   #posesWaiter: (() => void) | null = null;
   #last = performance.now();
+  /** Animation frames drawn since the page loaded. */
+  #frames = 0;
 
   /** `wantsOverlay`: whether the next frame should bring the simulation's overlay buffer (classroom.ts). */
   constructor(scene: SwimScene, wantsOverlay: () => boolean) {
@@ -90,6 +92,16 @@ export class SimView {
 
   get loading(): boolean {
     return this.#loading;
+  }
+
+  /** A frame request is on its way to the worker (its steps may still land). */
+  get inFlight(): boolean {
+    return this.#inFlight;
+  }
+
+  /** Animation frames drawn so far. */
+  get frames(): number {
+    return this.#frames;
   }
 
   /** Builds a new creature in the worker; the previous one's frames still on their way are dropped. */
@@ -195,6 +207,7 @@ export class SimView {
     this.#scene.showPoses(this.#prev, this.#curr, this.#blewUp ? 1 : this.playback.alpha());
     this.#scene.follow(this.#com, seconds);
     this.#scene.render();
+    this.#frames++;
     requestAnimationFrame((t) => this.#animate(t));
   }
 }

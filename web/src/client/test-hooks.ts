@@ -13,6 +13,10 @@ import type { TrainingView } from './train';
 
 export interface TestHooks {
   steps(): number;
+  /** Animation frames drawn so far (what a test waits for to see that nothing moved meanwhile). */
+  frames(): number;
+  /** A frame request to the simulation worker is on its way (steps may still land). */
+  inFlight(): boolean;
   com(): number[];
   /** Playback plays (not paused). */
   running(): boolean;

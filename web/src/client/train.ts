@@ -440,6 +440,11 @@ export class TrainPanel {
         return;
       case 'train-error':
         this.#host.setWorkers(msg.workers);
+        // A run that could not start sends no snapshot: it is not running.
+        if (this.#view.phase === 'running' && /^Could not (start training|resume the saved training)/.test(msg.message)) {
+          this.#view.phase = 'idle';
+          this.#host.show.runCancelled('train');
+        }
         this.#host.errors.show('train', `Training: ${msg.message}`);
         this.#render();
         return;
