@@ -21,6 +21,7 @@ const STEPS = [
   ['typecheck', bin('tsc'), ['--noEmit', '-p', 'tsconfig.json']],
   ['vitest', bin('vitest'), ['run']],
   ['vite build', bin('vite'), ['build']],
+  ['vite build --mode test', bin('vite'), ['build', '--mode', 'test']],
   ['browser', node, ['--test', '--test-reporter=spec', '--test-concurrency=1', 'tests/browser/']],
 ];
 

@@ -10,19 +10,7 @@ import { join } from 'node:path';
 import { after, before, describe, it } from 'node:test';
 import { openAdvanced, openPage, waiter } from './harness.mjs';
 import { ROOT } from './paths.mjs';
-
-/** The policy the README recommends; the page must need nothing more. */
-const CSP = [
-  "default-src 'self'",
-  "script-src 'self' 'wasm-unsafe-eval'",
-  "worker-src 'self'",
-  "style-src 'self' 'unsafe-inline'",
-  "font-src 'self' data:",
-  "img-src 'self' data: blob:",
-  "connect-src 'self'",
-  "object-src 'none'",
-  "base-uri 'none'",
-].join('; ');
+import { CSP } from './policy.mjs';
 
 describe('the page under a strict Content-Security-Policy in Chromium', () => {
   let server;

@@ -73,6 +73,13 @@ const show = new ShowController(sim, scene, editor, {
   drag: () => settingsPanel.dragForm(),
 });
 initExplain(element<HTMLButtonElement>('explain-toggle'), element('explain'));
+// The skip link moves the focus to step 1 (its next Tab stop is Evolve) without touching the URL's hash, where share links live.
+element('skip').addEventListener('click', (event) => {
+  event.preventDefault();
+  const step = element('step-evolve');
+  step.focus();
+  step.scrollIntoView({ block: 'nearest' });
+});
 
 function updateHud(time: number, steps: number, distance: number, fitness: number): void {
   ui.time.textContent = fmt(time, 1);
@@ -197,6 +204,7 @@ if (import.meta.env.MODE === 'test') {
   installTestHooks({
     steps: () => sim.steps,
     frames: () => sim.frames,
+    stepsShown: () => sim.stepsShown,
     inFlight: () => sim.inFlight,
     com: () => sim.com,
     running: () => !playback.paused,
@@ -213,7 +221,8 @@ if (import.meta.env.MODE === 'test') {
     selectedPoint: () => editor.model.selected,
     handle: (i) => {
       const p = editor.model.points[i];
-      return p ? scene.screenPoint(p) : null;
+      const at = p ? scene.screenPoint(p) : null;
+      return at ? { ...at, radius: scene.handleRadiusPx(i) } : null;
     },
     training: () => training.view(),
     fault: (stage, worker, fault) => (stage === 'evolve' ? evolution.fault(worker, fault) : training.fault(worker, fault)),

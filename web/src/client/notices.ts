@@ -42,7 +42,7 @@ export class Notices {
     const dismiss = document.createElement('button');
     dismiss.type = 'button';
     dismiss.className = 'notice-dismiss';
-    dismiss.textContent = 'OK';
+    dismiss.textContent = 'Dismiss';
     dismiss.setAttribute('aria-label', `Dismiss: ${text}`);
     dismiss.addEventListener('click', () => this.clear(key));
     parts.push(dismiss);

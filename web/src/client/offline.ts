@@ -91,7 +91,12 @@ export function initOffline(notices: Notices): () => OfflineView {
     },
   });
 
-  const online = () => (navigator.onLine ? notices.clear('network') : notices.set('network', view.ready ? 'Offline: the page goes on from the copy saved in this browser.' : 'Offline: files not yet saved in this browser cannot load.'));
+  const online = () => {
+    if (navigator.onLine) notices.clear('network');
+    // A page the service worker controls is served whole from its cache.
+    else if (view.ready || navigator.serviceWorker.controller) notices.set('network', 'Offline: the page goes on from the copy saved in this browser.');
+    else notices.set('network', 'Offline: files not yet saved in this browser cannot load.');
+  };
   window.addEventListener('online', online);
   window.addEventListener('offline', online);
   if (!navigator.onLine) online();

@@ -340,6 +340,14 @@ export class SwimScene {
     };
   }
 
+  /** The radius on screen (CSS pixels) of handle `i` as last drawn, or null. */
+  handleRadiusPx(i: number): number | null {
+    const h = this.#handles[i];
+    if (!h) return null;
+    const d = h.position.distanceTo(this.camera.position);
+    return h.scale.x / this.#metresPerPixel(d);
+  }
+
   /** Where point `p` is drawn on the canvas (client coordinates), or null when behind the camera. */
   screenPoint(p: Vec3): { x: number; y: number } | null {
     const rect = this.#canvas.getBoundingClientRect();

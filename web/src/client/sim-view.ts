@@ -48,6 +48,8 @@ export class SimView {
   #last = performance.now();
   /** Animation frames drawn since the page loaded. */
   #frames = 0;
+  /** Steps shown since the page loaded, over every creature. */
+  #stepsShown = 0;
 
   /** `wantsOverlay`: whether the next frame should bring the simulation's overlay buffer (classroom.ts). */
   constructor(scene: SwimScene, wantsOverlay: () => boolean) {
@@ -102,6 +104,11 @@ export class SimView {
   /** Animation frames drawn so far. */
   get frames(): number {
     return this.#frames;
+  }
+
+  /** Fixed steps shown since the page loaded, over every creature. */
+  get stepsShown(): number {
+    return this.#stepsShown;
   }
 
   /** Builds a new creature in the worker; the previous one's frames still on their way are dropped. */
@@ -167,6 +174,7 @@ export class SimView {
         this.#com = msg.com;
         const stepped = Math.max(0, msg.steps - this.#steps);
         this.#steps = msg.steps;
+        this.#stepsShown += stepped;
         if (msg.target) {
           this.#target = [...msg.target];
           this.#scene.setTarget(msg.target);

@@ -15,6 +15,8 @@ export interface TestHooks {
   steps(): number;
   /** Animation frames drawn so far (what a test waits for to see that nothing moved meanwhile). */
   frames(): number;
+  /** Fixed steps the scene has shown since the page loaded, over every creature (watch mode's measure). */
+  stepsShown(): number;
   /** A frame request to the simulation worker is on its way (steps may still land). */
   inFlight(): boolean;
   com(): number[];
@@ -36,8 +38,8 @@ export interface TestHooks {
   path(): number[][];
   /** The editor's selected point, or -1. */
   selectedPoint(): number;
-  /** Where point `i` of the path is drawn on the canvas (client px), or null. */
-  handle(i: number): { x: number; y: number } | null;
+  /** Where point `i` of the path is drawn on the canvas (client px), with its handle's radius on screen, or null. */
+  handle(i: number): { x: number; y: number; radius: number | null } | null;
   /** Where stage-2 training stands. */
   training(): TrainingView;
   /** Playback (playback.ts): the speed, a multiple of real time, and whether paused. */
