@@ -36,7 +36,7 @@ export interface SceneAccess {
   readonly three: THREE.Scene;
   readonly renderer: THREE.WebGLRenderer;
   readonly camera: THREE.PerspectiveCamera;
-  render(): void;
+  render(force?: boolean): unknown;
 }
 
 /** A plane to draw 3D points on: the two axes along which they spread most. */
@@ -304,7 +304,7 @@ export class Figures {
     const shown = this.#ghosts.visible;
     this.#ghosts.visible = true;
     const fog = three.fog;
-    this.#scene.render(); // sizes the canvas and places the scene's helpers as usual
+    this.#scene.render(true); // sizes the canvas and places the scene's helpers as usual
     const camera = this.#framingCamera();
     three.fog = null; // a long run's first ghosts would fade into the water
     renderer.render(three, camera);

@@ -67,6 +67,21 @@ export class SwimScene {
   /** A unit sphere, scaled each frame to HANDLE_PX on screen. */
   readonly #handleGeometry = new THREE.SphereGeometry(1, 16, 10);
   #selectedHandle = -1;
+  /** The GPU fence of the last frame drawn, when it was drawn, and the frames skipped waiting for it. */
+  #fence: WebGLSync | null = null;
+  #fencedAt = 0;
+  #skipped = 0;
+  /** Software WebGL's pipeline (see `render`): the off-screen target, the quad that copies it, the task that fills it. */
+  readonly #pipeline: {
+    target: THREE.WebGLRenderTarget;
+    quad: THREE.Scene;
+    camera: THREE.OrthographicCamera;
+    channel: MessageChannel;
+    /** A frame is drawn in the target and not yet shown. */
+    ready: boolean;
+    /** The task that draws the next one is on its way. */
+    queued: boolean;
+  } | null = null;
   /** The view is fitted to the path: the camera holds still instead of following the creature. */
   #framed = false;
   /** Software WebGL (no GPU): drawn at a lower resolution without antialiasing, so a frame stays short. */
@@ -97,6 +112,16 @@ export class SwimScene {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: !this.software, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(this.software ? 0.5 : Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    if (this.software && this.renderer.capabilities.isWebGL2) {
+      // Linear light in half floats, so the copy's sRGB encoding does not band the dark water.
+      const float = this.renderer.extensions.has('EXT_color_buffer_float') || this.renderer.extensions.has('EXT_color_buffer_half_float');
+      const target = new THREE.WebGLRenderTarget(1, 1, { type: float ? THREE.HalfFloatType : THREE.UnsignedByteType, depthBuffer: true });
+      const quad = new THREE.Scene();
+      quad.add(new THREE.Mesh(new THREE.PlaneGeometry(2, 2), new THREE.MeshBasicMaterial({ map: target.texture, depthTest: false, depthWrite: false, toneMapped: false })));
+      const channel = new MessageChannel();
+      channel.port1.onmessage = () => this.#drawOffscreen();
+      this.#pipeline = { target, quad, camera: new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1), channel, ready: false, queued: false };
+    }
 
     this.camera = new THREE.PerspectiveCamera(50, 1, 0.05, 400);
     this.camera.position.set(4, 2.5, 5);
@@ -168,6 +193,7 @@ export class SwimScene {
       new THREE.OctahedronGeometry(0.22),
       new THREE.MeshBasicMaterial({ color: TARGET, wireframe: true, fog: false }),
     );
+    (window as unknown as { __three: unknown }).__three = { scene, renderer: this.renderer, shafts: this.#shafts, caustics: this.#caustics, snow: this.#snow, dome: this.#dome, grid: this.#grid, seabed: this.#seabed };
     this.#targetMarker.name = 'target';
     this.#targetMarker.visible = false;
     scene.add(this.#targetMarker);
@@ -497,7 +523,52 @@ export class SwimScene {
     this.#placeGrid();
   }
 
-  render(): void {
+  /**
+   * Draws a frame, unless the GPU has not finished the last one: then this
+   * frame is skipped (false). Without that, a busy or software GPU makes the
+   * page's main thread wait at every frame's commit for the frame before it
+   * (200 ms and more while the workers use every core); skipped, the page
+   * answers and the scene is drawn as often as the GPU can.
+   *
+   * With software WebGL the scene is drawn off screen in a task of its own, and
+   * the next animation frame shows it by a cheap copy: the frame's commit then
+   * waits for the copy only, not for the whole scene to be rasterised on the CPU.
+   * `force`: draw now, in full (an export reads the canvas right after).
+   */
+  render(force = false): boolean {
+    if (force) {
+      this.#draw(null);
+      return true;
+    }
+    const p = this.#pipeline;
+    if ((p && p.queued) || !this.#gpuDone()) {
+      this.#skipped++;
+      return false;
+    }
+    if (!p) {
+      this.#draw(null);
+      this.#fenceFrame();
+      return true;
+    }
+    if (p.ready) this.renderer.render(p.quad, p.camera);
+    p.ready = false;
+    p.queued = true;
+    p.channel.port2.postMessage(0);
+    return true;
+  }
+
+  /** The off-screen half of the software pipeline: the scene into its target, fenced. */
+  #drawOffscreen(): void {
+    const p = this.#pipeline;
+    if (!p) return;
+    p.queued = false;
+    this.#draw(p.target);
+    this.#fenceFrame();
+    p.ready = true;
+  }
+
+  /** Advances the water's animation and draws the scene into `target` (null: the canvas). */
+  #draw(target: THREE.WebGLRenderTarget | null): void {
     const now = performance.now();
     const dt = Math.min(0.25, Math.max(0, (now - this.#lastRender) / 1000));
     this.#lastRender = now;
@@ -507,7 +578,38 @@ export class SwimScene {
     this.#sizeHandles();
     this.#dome.position.copy(this.camera.position);
     this.#animateWater(this.#clockSeconds);
+    this.renderer.setRenderTarget(target);
     this.renderer.render(this.#scene, this.camera);
+    this.renderer.setRenderTarget(null);
+    this.#fencedAt = now;
+  }
+
+  /** Frames skipped because the GPU was still drawing the one before. */
+  get skippedFrames(): number {
+    return this.#skipped;
+  }
+
+  /** Marks the end of this frame's GPU work (WebGL 2), to be asked about before the next. */
+  #fenceFrame(): void {
+    const gl = this.renderer.getContext();
+    if (!(gl instanceof WebGL2RenderingContext)) return;
+    if (this.#fence) gl.deleteSync(this.#fence);
+    this.#fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+    gl.flush();
+  }
+
+  /** Whether the GPU has finished the last frame drawn (always, without WebGL 2's fences). */
+  #gpuDone(): boolean {
+    const fence = this.#fence;
+    if (!fence) return true;
+    const gl = this.renderer.getContext() as WebGL2RenderingContext;
+    // Never a long wait: a frame not finished in a second is taken as finished (a lost context, a stuck driver).
+    if (gl.getSyncParameter(fence, gl.SYNC_STATUS) === gl.SIGNALED || performance.now() - this.#fencedAt > 1000) {
+      gl.deleteSync(fence);
+      this.#fence = null;
+      return true;
+    }
+    return false;
   }
 
   /** Caustics drift over the seabed, shafts stay around the view, the snow drifts and wraps around it. */
@@ -585,6 +687,10 @@ export class SwimScene {
     const size = this.renderer.getSize(new THREE.Vector2());
     if (size.x === width && size.y === height) return;
     this.renderer.setSize(width, height, false);
+    if (this.#pipeline) {
+      const buffer = this.renderer.getDrawingBufferSize(new THREE.Vector2());
+      this.#pipeline.target.setSize(buffer.x, buffer.y);
+    }
     this.camera.aspect = width / height;
     this.camera.updateProjectionMatrix();
   }
