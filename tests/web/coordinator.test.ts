@@ -447,6 +447,52 @@ describe('the coordinator', () => {
     expect(p.last('evolve-snapshot')?.phase).toBe('done');
   });
 
+  it('in watch mode holds after each generation until the page has shown its champion, and ends as an unwatched run', () => {
+    const watched = setup(10, 3, 2);
+    const w = watched.p;
+    w.page({ type: 'evolve-start', settings: watched.settings, workers: 2, watch: true });
+    w.readyAll();
+    w.drain(rng(5), fakeEvaluate);
+    // Generation 0 is done: nothing more goes out until the page says it was shown.
+    expect(w.coordinator.held).toBe(true);
+    expect(w.last('evolve-snapshot')?.generation).toBe(1);
+    expect(w.inFlight).toEqual([]);
+    const sent = w.sent.length;
+    w.page({ type: 'evolve-watched', generation: 0 });
+    expect(w.coordinator.held).toBe(false);
+    expect(w.sent.length).toBeGreaterThan(sent);
+    w.drain(rng(5), fakeEvaluate);
+    expect(w.coordinator.held).toBe(true);
+    // Pausing while held pauses at once; what the page watched meanwhile still counts.
+    w.page({ type: 'evolve-pause' });
+    expect(w.last('evolve-snapshot')?.phase).toBe('paused');
+    w.page({ type: 'evolve-watched', generation: 1 });
+    expect(w.inFlight).toEqual([]);
+    w.page({ type: 'evolve-continue' });
+    w.drain(rng(5), fakeEvaluate);
+    // The last generation needs no watching to end; watch off lets a held run go on.
+    expect(w.last('evolve-snapshot')?.phase).toBe('done');
+    const plain = setup(10, 3, 2);
+    plain.p.page({ type: 'evolve-start', settings: plain.settings, workers: 2 });
+    plain.p.readyAll();
+    plain.p.drain(rng(5), fakeEvaluate);
+    expect(plain.p.last('evolve-snapshot')?.phase).toBe('done');
+    expect(watched.made[0]?.history).toEqual(plain.made[0]?.history);
+    expect(watched.made[0]?.tells.flat().sort()).toEqual(plain.made[0]?.tells.flat().sort());
+  });
+
+  it('lets a held run go on when watch mode is turned off', () => {
+    const { p, settings } = setup(8, 3, 0);
+    p.page({ type: 'evolve-start', settings, workers: 1, watch: true });
+    p.readyAll();
+    p.drain(rng(2), fakeEvaluate);
+    expect(p.coordinator.held).toBe(true);
+    p.page({ type: 'evolve-watch', watch: false });
+    expect(p.coordinator.held).toBe(false);
+    p.drain(rng(2), fakeEvaluate);
+    expect(p.last('evolve-snapshot')?.phase).toBe('done');
+  });
+
   it('writes results JSON with the evaluation text untouched', () => {
     const text = '{"fitness":0.1234567890123456789,"distance":1e-7,"steps":3,"outcome":"complete"}';
     expect(resultsJson([{ index: 4, evaluation: text }])).toBe(`[{"index":4,"evaluation":${text}}]`);

@@ -142,3 +142,31 @@ describe('the latest-record writer', () => {
     expect(thens).toEqual([2]);
   });
 });
+
+describe('a saved run’s champions and a full storage', () => {
+  it('reads back each generation’s champions, and refuses bad ones naming the field', async () => {
+    const { parseSavedRun: parse, isQuotaError } = await import('../../web/src/client/store');
+    const run = {
+      format: 'evoswim-run',
+      version: 1,
+      settings: { seed: 1, population: 10, generations: 50, steps: 60, phase_shift: false },
+      state: '{}',
+      generation: 2,
+      generations: 50,
+      done: false,
+      history: '[{"generation":0,"best":0.5,"mean":0.25,"evaluated":10},{"generation":1,"best":0.6,"mean":0.3,"evaluated":8}]',
+      champion: 'b',
+      best: 0.6,
+      savedAt: '2026-12-14T19:00:00.000Z',
+    };
+    expect(parse({ ...run, champions: [{ from: 0, genome: 'a' }, { from: 1, genome: 'b' }] }).champions).toEqual([
+      { from: 0, genome: 'a' },
+      { from: 1, genome: 'b' },
+    ]);
+    expect(parse(run).champions).toBeUndefined();
+    expect(() => parse({ ...run, champions: [{ from: 2, genome: 'a' }] })).toThrow(/^saved run: champions: \[0\]\.from/);
+    const quota = Object.assign(new Error('The quota has been exceeded.'), { name: 'QuotaExceededError' });
+    expect(isQuotaError(quota)).toBe(true);
+    expect(isQuotaError(new Error('Transaction aborted'))).toBe(false);
+  });
+});
