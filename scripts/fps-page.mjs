@@ -1,8 +1,9 @@
 #!/usr/bin/env node
-// `npm run bench:fps:page`: frames a second the built page (dist/) draws one
-// swimming creature, idle and while stage 1 evolves in the workers, in
-// headless Chromium. Counts requestAnimationFrame callbacks over a window of
-// wall time (a benchmark, never a test). Headless Chromium draws WebGL in
+// `npm run bench:fps:page`: frames a second the built page (dist-test/) draws
+// one swimming creature, idle and while stage 1 evolves in the workers, in
+// headless Chromium: the animation frames, and the new pictures of the scene
+// among them (a frame skips one while the GPU is still busy with the last),
+// over a window of wall time (a benchmark, never a test). Headless Chromium draws WebGL in
 // software (SwiftShader) on the same cores as the workers, so a real GPU
 // does better. Prints one JSON object.
 //   node scripts/fps-page.mjs [--seconds 5] [--workers 2]
@@ -23,10 +24,11 @@ runCli(async (argv) => {
           new Promise((resolve) => {
             let frames = 0;
             const start = performance.now();
+            const shown0 = window.__evoswim.shownFrames();
             const tick = (now) => {
               frames++;
               if (now - start < ms) requestAnimationFrame(tick);
-              else resolve((frames * 1000) / (now - start));
+              else resolve({ frames: (frames * 1000) / (now - start), shown: ((window.__evoswim.shownFrames() - shown0) * 1000) / (now - start) });
             };
             requestAnimationFrame(tick);
           }),
@@ -39,7 +41,7 @@ runCli(async (argv) => {
     await page.waitForFunction(() => window.__evoswim.evolution().phase === 'running', null, { timeout: 60_000 });
     const evolving = await fps();
     const steps = await page.evaluate(() => window.__evoswim.steps());
-    process.stdout.write(`${JSON.stringify({ seconds, workers, fps_idle: Math.round(idle * 10) / 10, fps_evolving: Math.round(evolving * 10) / 10, steps_shown: steps })}\n`);
+    process.stdout.write(`${JSON.stringify({ seconds, workers, fps_idle: Math.round(idle.frames * 10) / 10, fps_evolving: Math.round(evolving.frames * 10) / 10, scene_fps_idle: Math.round(idle.shown * 10) / 10, scene_fps_evolving: Math.round(evolving.shown * 10) / 10, steps_shown: steps })}\n`);
     return 0;
   } finally {
     await close();

@@ -103,6 +103,12 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
     assert.equal(await page.getByTestId('evolve-population').isVisible(), false);
     const stepsBottom = (await page.locator('#step-follow').boundingBox()).y;
     assert.ok((await page.getByTestId('advanced').boundingBox()).y > stepsBottom, 'Advanced settings comes after the steps');
+    // Swim the path and Train come before the path's points; the creature select stays inside the panel.
+    const points = await page.getByTestId('path-points').boundingBox();
+    for (const id of ['follow-start', 'train-start']) assert.ok((await page.getByTestId(id).boundingBox()).y < points.y, `${id} is below the point list`);
+    const panel = await page.locator('aside.panel').boundingBox();
+    const select = await page.getByTestId('follow-creature').boundingBox();
+    assert.ok(select.x >= panel.x && select.x + select.width <= panel.x + panel.width, `the creature select overflows the panel: ${JSON.stringify({ select, panel })}`);
   });
 
   it('puts the main actions a few Tab stops away, and the path’s points in one stop', async () => {

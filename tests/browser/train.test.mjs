@@ -12,11 +12,12 @@ const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
 
 describe('stage 2: the path editor and training in Chromium', () => {
   let page;
+  let server;
   let close;
   const problems = [];
 
   before(async () => {
-    ({ page, close } = await openPage({ problems }));
+    ({ page, server, close } = await openPage({ problems, consoleErrors: false }));
   });
 
   after(() => close?.());
@@ -34,6 +35,21 @@ describe('stage 2: the path editor and training in Chromium', () => {
     await page.getByRole('button', { name: 'select point 2', exact: true }).click();
     const first = await page.getByLabel('point 2 x (m)').inputValue();
     assert.match(first, /^-?\d/);
+  });
+
+  it('says in one line when a preset cannot be read, and clears the line once one is', async () => {
+    server.block(/paths\/heart\.json$/);
+    try {
+      await page.getByTestId('path-preset').selectOption('heart');
+      await waitFor('the failed preset is explained', () => /^paths\/heart\.json: HTTP 404$/.test(document.querySelector('[data-testid="error"]').textContent));
+      assert.equal(await page.getByTestId('error').isVisible(), true);
+      assert.equal((await hook('path')).length, 49, 'the spiral stays');
+    } finally {
+      server.block(null);
+    }
+    await page.getByTestId('path-preset').selectOption('spiral');
+    await waitFor('the error line clears after a preset loads', () => document.querySelector('[data-testid="error"]').hidden);
+    assert.equal((await hook('path')).length, 49);
   });
 
   it('adds, moves and deletes points, keyboard included', async () => {

@@ -205,6 +205,7 @@ if (import.meta.env.MODE === 'test') {
     steps: () => sim.steps,
     frames: () => sim.frames,
     stepsShown: () => sim.stepsShown,
+    shownFrames: () => scene.shownFrames,
     inFlight: () => sim.inFlight,
     com: () => sim.com,
     running: () => !playback.paused,

@@ -71,6 +71,7 @@ export class SwimScene {
   #fence: WebGLSync | null = null;
   #fencedAt = 0;
   #skipped = 0;
+  #shown = 0;
   /** Software WebGL's pipeline (see `render`): the off-screen target, the quad that copies it, the task that fills it. */
   readonly #pipeline: {
     target: THREE.WebGLRenderTarget;
@@ -548,9 +549,13 @@ export class SwimScene {
     if (!p) {
       this.#draw(null);
       this.#fenceFrame();
+      this.#shown++;
       return true;
     }
-    if (p.ready) this.renderer.render(p.quad, p.camera);
+    if (p.ready) {
+      this.renderer.render(p.quad, p.camera);
+      this.#shown++;
+    }
     p.ready = false;
     p.queued = true;
     p.channel.port2.postMessage(0);
@@ -587,6 +592,11 @@ export class SwimScene {
   /** Frames skipped because the GPU was still drawing the one before. */
   get skippedFrames(): number {
     return this.#skipped;
+  }
+
+  /** Frames of the scene shown so far (each a new picture on the canvas). */
+  get shownFrames(): number {
+    return this.#shown;
   }
 
   /** Marks the end of this frame's GPU work (WebGL 2), to be asked about before the next. */

@@ -15,6 +15,8 @@ export interface TestHooks {
   steps(): number;
   /** Animation frames drawn so far (what a test waits for to see that nothing moved meanwhile). */
   frames(): number;
+  /** New pictures of the scene drawn on the canvas so far (an animation frame may skip one while the GPU is busy). */
+  shownFrames(): number;
   /** Fixed steps the scene has shown since the page loaded, over every creature (watch mode's measure). */
   stepsShown(): number;
   /** A frame request to the simulation worker is on its way (steps may still land). */
