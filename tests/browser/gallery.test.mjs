@@ -136,6 +136,9 @@ describe('the gallery, export and import in Chromium', () => {
 
   it('saves a screenshot of the page, the scene drawn in it', async () => {
     await waitSteps((await hook('steps')) + 30); // a second or two more of swimming
+    // As a person would before a picture: the notices dismissed.
+    for (const b of await page.locator('.notice-dismiss').all()) await b.click();
+    await page.getByTestId('notices').waitFor({ state: 'hidden' });
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     writeFileSync(SCREENSHOT, await page.screenshot());
     const png = PNG.sync.read(readFileSync(SCREENSHOT));

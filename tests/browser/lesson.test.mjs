@@ -342,22 +342,21 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
     page = second;
   });
 
-  it('after one visit, reloads, evolves, trains and loads every preset with the network off', async () => {
+  it('after one visit, evolves, trains and loads every preset with the network gone, and reloads', async () => {
     await waitFor('the page is saved for offline use', () => {
       const o = window.__evoswim.offline();
       return o.registered && o.ready && o.controlled;
     });
+    // A fresh page, online; then the Wi-Fi drops before anything else is used: its workers start from the cache.
+    await page.reload({ waitUntil: 'load' });
+    await ready();
     const served = server.requests.length;
     server.setOffline(true);
     await context.setOffline(true);
     try {
-      await page.reload({ waitUntil: 'load' });
-      await ready();
-      assert.equal(await page.evaluate(() => navigator.onLine), false);
-      assert.match((await page.getByTestId('notices').textContent()) ?? '', /Offline: the page goes on/);
+      await waitFor('the page says it is offline', () => /Offline: the page goes on/.test(document.querySelector('[data-testid="notices"]').textContent));
       await evolve(page, { population: 5, generations: 2, steps: 40 });
       await waitFor('evolution ends offline', () => window.__evoswim.evolution().phase === 'done');
-      await openAdvanced(page);
       for (const [k, v] of Object.entries({ population: 4, generations: 2, steps: 60 })) await page.getByTestId(`train-${k}`).fill(String(v));
       await page.getByTestId('follow-creature').selectOption('creatures/swimmer-seed2.json');
       await page.getByTestId('train-start').click();
@@ -375,6 +374,13 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
         await waitFor(`${id} shows offline`, (g) => window.__evoswim.gallery() === g && window.__evoswim.steps() > 2, id);
       }
       assert.equal(await hook('error'), '', 'the page reported a problem offline');
+      // A reload with no network: the page, and a run, from the cache.
+      await page.reload({ waitUntil: 'load' });
+      await ready();
+      assert.equal(await page.evaluate(() => navigator.onLine), false);
+      await evolve(page, { population: 5, generations: 2, steps: 40 });
+      await waitFor('evolution ends after an offline reload', () => window.__evoswim.evolution().phase === 'done');
+      assert.equal(await hook('error'), '', 'the page reported a problem after an offline reload');
       // Nothing reached the server meanwhile (each attempt, had there been one, was dropped).
       assert.deepEqual(
         server.requests.slice(served).filter(([status]) => status !== 0),
@@ -417,22 +423,48 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
     assert.equal(entries.length, 1, `index.html entries cached: ${entries.join(', ')}`);
     assert.match(entries[0], /v2-test/);
   });
+});
 
-  it('goes on when the storage is full, and says it can no longer save', async () => {
-    const cdp = await context.newCDPSession(page);
-    const origin = new URL(server.url).origin;
-    await cdp.send('Storage.overrideQuotaForOrigin', { origin, quotaSize: 1 });
-    try {
-      await evolve(page, { population: 5, generations: 3, steps: 40 });
-      await waitFor('the run ends though nothing can be saved', () => window.__evoswim.evolution().phase === 'done');
-      const v = await hook('evolution');
-      assert.equal(v.saving, 'full');
-      assert.equal(v.history.length, 3);
-      assert.match(await hook('error'), /storage is full: the run goes on, but this page can no longer save it/);
-      assert.match((await page.getByTestId('evolve-status').textContent()) ?? '', /Not saved: the browser's storage is full/);
-    } finally {
-      await cdp.send('Storage.overrideQuotaForOrigin', { origin });
-    }
+// The browser's storage full: set before the page first opens its database (Chromium's IndexedDB keeps, for
+// a database already open, the room it saw left when it looked last, so a quota lowered later is not seen at once).
+describe('a lesson with the browser’s storage full', () => {
+  let page;
+  let close;
+  const problems = [];
+
+  before(async () => {
+    ({ page, close } = await openPage({
+      width: WIDTH,
+      height: HEIGHT,
+      mount: MOUNT,
+      problems,
+      prepare: async (browser, server) => {
+        const cdp = await browser.context.newCDPSession(browser.page);
+        await cdp.send('Storage.overrideQuotaForOrigin', { origin: new URL(server.url).origin, quotaSize: 1 });
+      },
+    }));
+    await page.waitForFunction(() => (window.__evoswim?.steps() ?? 0) > 3 && !document.querySelector('[data-testid="evolve-start"]').disabled, null, { timeout: 90_000 });
+  });
+
+  after(() => close?.());
+
+  const waitFor = waiter(() => page, problems, { timeout: 90_000, state: async (p) => ({ evolution: await p.evaluate(() => ({ ...window.__evoswim.evolution(), history: undefined, champion: undefined })) }) });
+
+  it('goes on with the run, and says it can no longer save', async () => {
+    await openAdvanced(page);
+    for (const [k, v] of Object.entries({ population: 5, generations: 3, steps: 40 })) await page.getByTestId(`evolve-${k}`).fill(String(v));
+    await page.getByTestId('evolve-start').click();
+    await waitFor('the run ends though nothing can be saved', () => window.__evoswim.evolution().phase === 'done');
+    // The last save's failure may come after the run's end: wait for it.
+    await waitFor('the page knows it cannot save', () => window.__evoswim.evolution().saving === 'full');
+    const v = await page.evaluate(() => window.__evoswim.evolution());
+    assert.equal(v.history.length, 3);
+    assert.equal(v.saved, null, 'nothing was saved');
+    assert.match(await page.evaluate(() => window.__evoswim.error()), /storage is full: the run goes on, but this page can no longer save it/);
+    assert.match((await page.getByTestId('evolve-status').textContent()) ?? '', /Not saved: the browser's storage is full/);
+    // The page goes on: the champion swims, and the slider replays the run.
+    await waitFor('the champion swims', () => window.__evoswim.showing().kind === 'champion' && window.__evoswim.steps() > 3);
+    assert.equal(await page.getByTestId('evolve-replay').isEnabled(), true);
     assert.deepEqual(problems, []);
   });
 });
