@@ -6,17 +6,18 @@
 // Run after `vite build`: node --test tests/browser/
 import assert from 'node:assert/strict';
 import { after, before, describe, it } from 'node:test';
-import { openPage, waiter } from './harness.mjs';
+import { openAdvanced, openPage, waiter } from './harness.mjs';
 
 const SETTINGS = { seed: 1, population: 6, generations: 3, steps: 100 };
 
 describe('stage 2: the path editor and training in Chromium', () => {
   let page;
+  let server;
   let close;
   const problems = [];
 
   before(async () => {
-    ({ page, close } = await openPage({ problems }));
+    ({ page, server, close } = await openPage({ problems, consoleErrors: false }));
   });
 
   after(() => close?.());
@@ -31,13 +32,30 @@ describe('stage 2: the path editor and training in Chromium', () => {
     await page.getByTestId('path-preset').selectOption('spiral');
     await waitFor('the spiral replaces it', () => window.__evoswim.path().length === 49);
     assert.equal(await page.getByTestId('path-points').locator('li').count(), 49);
+    await page.getByRole('button', { name: 'select point 2', exact: true }).click();
     const first = await page.getByLabel('point 2 x (m)').inputValue();
     assert.match(first, /^-?\d/);
+  });
+
+  it('says in one line when a preset cannot be read, and clears the line once one is', async () => {
+    server.block(/paths\/heart\.json$/);
+    try {
+      await page.getByTestId('path-preset').selectOption('heart');
+      await waitFor('the failed preset is explained', () => /^paths\/heart\.json: HTTP 404$/.test(document.querySelector('[data-testid="error"]').textContent));
+      assert.equal(await page.getByTestId('error').isVisible(), true);
+      assert.equal((await hook('path')).length, 49, 'the spiral stays');
+    } finally {
+      server.block(null);
+    }
+    await page.getByTestId('path-preset').selectOption('spiral');
+    await waitFor('the error line clears after a preset loads', () => document.querySelector('[data-testid="error"]').hidden);
+    assert.equal((await hook('path')).length, 49);
   });
 
   it('adds, moves and deletes points, keyboard included', async () => {
     await page.getByTestId('path-add').click();
     await waitFor('a point is added', () => window.__evoswim.path().length === 50);
+    await page.getByRole('button', { name: 'select point 2', exact: true }).click();
     await page.getByLabel('point 2 y (m)').fill('1.25');
     await page.getByLabel('point 2 y (m)').press('Enter');
     await page.getByLabel('point 2 y (m)').blur();
@@ -66,6 +84,7 @@ describe('stage 2: the path editor and training in Chromium', () => {
   it('trains on the spiral: generation advances and the target moves', async () => {
     await page.getByTestId('path-preset').selectOption('spiral');
     await waitFor('the spiral loads', () => window.__evoswim.path().length === 49);
+    await openAdvanced(page);
     for (const [name, value] of Object.entries(SETTINGS)) await page.getByTestId(`train-${name}`).fill(String(value));
     await page.getByTestId('train-start').click();
     await waitFor('the creature is set on the path', () => window.__evoswim.mode() === 'follow' && window.__evoswim.target() !== null);
