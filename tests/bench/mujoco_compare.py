@@ -1,8 +1,8 @@
 """MuJoCo's cost per step on the model `evoswim mjcf` exported, beside evoswim's
 own `bench` figures for the same creature; prints one JSON object.
 
-Each evaluation is 500 steps of the model's own time step from a fresh state, as
-`evoswim bench` runs them; the actuators follow a sine so the joints move.
+Each evaluation is 500 steps of the model's own time step (the size of evoswim's
+mean physics step; `mujoco-compare.sh` exports it so) from a fresh state; the actuators follow a sine so the joints move.
 Two MuJoCo figures: a Python loop of `mj_step` that sets the controls each step
 (what a Python user pays), and `mujoco.rollout`, which takes the same controls
 and steps in C with no Python in the loop (MuJoCo's own cost). The ratio is
@@ -58,8 +58,12 @@ def main() -> None:
         "mujoco_version": mujoco.__version__,
         "mujoco_micros_per_step_python_loop": mj_python,
         "mujoco_micros_per_step": mj,
+        "evoswim_micros_per_physics_step": ours["micros_per_physics_step"],
+        "evoswim_substeps": ours["substeps"],
+        "ratio_evoswim_over_mujoco": ours["micros_per_physics_step"] / mj,
+        # A step of 0.05 s: ours as it is; MuJoCo's as that many of its steps.
         "evoswim_micros_per_step": ours["micros_per_step"],
-        "ratio_evoswim_over_mujoco": ours["micros_per_step"] / mj,
+        "mujoco_micros_per_step_of_dt": mj * round(0.05 / model.opt.timestep),
         "finite": bool(all(math.isfinite(x) for x in data.qpos)),
     }, indent=2))
 
