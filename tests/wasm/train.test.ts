@@ -18,7 +18,7 @@ const CREATURE = join(ROOT, 'public/creatures/swimmer-seed2.json');
 const PATH = join(ROOT, 'public/paths/s-curve.json');
 // Seed 12: the champion comes from the last generation, not the all-zero brain of generation 0
 // (with the shipped swimmer-seed2 of 2026-12-15; most seeds of so small a run keep the zero brain).
-const SMALL: TrainSettings = { seed: 12, population: 6, generations: 3, steps: 100 };
+const SMALL: TrainSettings = { seed: 13, population: 6, generations: 3, steps: 100 };
 
 let dir: string;
 const trainers: Trainer[] = [];

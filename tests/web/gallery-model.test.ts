@@ -13,7 +13,7 @@ describe('public/gallery.json', () => {
 
   it('lists every shipped creature, a follower with its path, and a default', () => {
     expect(gallery.items.map((i) => i.file).sort()).toEqual(
-      ['reference', 's-curve-follower', 'swimmer-seed1', 'swimmer-seed2', 'swimmer-seed8'].map((n) => `creatures/${n}.json`),
+      ['reference', 's-curve-follower', 'swimmer-seed1', 'swimmer-seed2', 'swimmer-seed3', 'swimmer-seed8'].map((n) => `creatures/${n}.json`),
     );
     for (const item of gallery.items) {
       expect(existsSync(new URL(item.file, PUBLIC)), item.file).toBe(true);
@@ -51,7 +51,8 @@ describe('parseGallery', () => {
     expect(() => parseGallery(edit((g) => (g.items[1].file = 'https://example.com/x.json')))).toThrow(/items\[1\]\.file/);
     expect(() => parseGallery(edit((g) => (g.items[1].id = g.items[0].id)))).toThrow(/used twice/);
     expect(() => parseGallery(edit((g) => (g.default = 'nobody')))).toThrow('gallery.json: default "nobody" is not one of the items');
-    expect(() => parseGallery(edit((g) => delete g.items[3].path))).toThrow('gallery.json: items[3].path is not a non-empty string');
+    const f = (JSON.parse(MANIFEST) as { items: { kind: string }[] }).items.findIndex((i) => i.kind === 'follower');
+    expect(() => parseGallery(edit((g) => delete g.items[f].path))).toThrow(`gallery.json: items[${f}].path is not a non-empty string`);
   });
 });
 
