@@ -325,7 +325,7 @@ describe('the gallery, export and import in Chromium', () => {
       ['radius.json', variant((g) => (g.nodes[0].radius = 0)).replace('"radius": 0,', '"radius": 1e999,'), /^radius\.json: \/nodes\/0\/radius must be a finite number/],
       ['too-wide.json', variant((g) => (g.nodes[0].radius = 0.9)), /^too-wide\.json: \/nodes\/0\/radius must be <= 0\.4$/],
       ['future.json', variant((g) => (g.version = 2)), /^future\.json: version 2 is not supported; this page reads genome version 1$/],
-      ['missing-node.json', variant((g) => (g.edges[0].to = 31)), /^missing-node\.json: edges\[0\]\.to: refers to node 31 but there are only 2 nodes$/],
+      ['missing-node.json', variant((g) => (g.edges[0].to = 31)), new RegExp(`^missing-node\\.json: edges\\[0\\]\\.to: refers to node 31 but there are only ${good.nodes.length} nodes$`)],
       ['random.bin', Buffer.from(Array.from({ length: 4096 }, (_, i) => (i * 2654435761) >>> 24)), /^random\.bin: not valid JSON/],
       ['big.json', Buffer.alloc(1024 * 1024 + 10, 0x20), /^big\.json: 1\.00 MiB is too big for a genome \(at most 1\.00 MiB\)$/],
     ];

@@ -357,7 +357,10 @@ describe('the settings and explain panels in Chromium', () => {
       await waitFor('Train is enabled', () => !document.querySelector('[data-testid="train-start"]').disabled);
       // The same creature each time (after training, the trained one is offered first).
       await page.getByTestId('follow-creature').selectOption('creatures/swimmer-seed2.json');
+      const before = await page.evaluate(() => window.__evoswim.training().phase);
       await page.getByTestId('train-start').click();
+      // A run that follows a finished one: wait for this one to start before waiting for its end.
+      if (before === 'done') await waitFor('training started', () => window.__evoswim.training().phase !== 'done');
       await waitFor('training is done', () => window.__evoswim.training().phase === 'done', undefined, 120_000);
       return page.evaluate(() => window.__evoswim.training().best);
     };

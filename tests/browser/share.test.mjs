@@ -146,7 +146,7 @@ describe('share links in Chromium', () => {
         ['a schema failure', `g=${pack(variant((x) => (x.nodes[0].radius = 0.9)))}`, /^share link: the genome: \/nodes\/0\/radius must be <= 0\.4$/],
         ['a future version', `g=${pack(variant((x) => (x.version = 2)))}`, /^share link: the genome: version 2 is not supported; this page reads genome version 1$/],
         ['huge arrays', `g=${pack(variant((x) => (x.nodes = new Array(200_000).fill(0))))}`, /^share link: the genome: \/nodes must NOT have more than 32 items$/],
-        ['a missing node', `g=${pack(variant((x) => (x.edges[0].to = 31)))}`, /^share link: edges\[0\]\.to: refers to node 31 but there are only 2 nodes$/],
+        ['a missing node', `g=${pack(variant((x) => (x.edges[0].to = 31)))}`, new RegExp(`^share link: edges\\[0\\]\\.to: refers to node 31 but there are only ${good.nodes.length} nodes$`)],
         ['a one-point path', `g=${g}&p=${pack('{"format":"evoswim-path","version":1,"points":[[0,0,0]]}')}`, /^share link: the path: \/points must NOT have fewer than 2 items$/],
         ['no genome', 'p=abcd', null],
       ];
