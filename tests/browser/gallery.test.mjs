@@ -139,21 +139,30 @@ describe('the gallery, export and import in Chromium', () => {
     // As a person would before a picture: the notices dismissed.
     for (const b of await page.locator('.notice-dismiss').all()) await b.click();
     await page.getByTestId('notices').waitFor({ state: 'hidden' });
+    // The notices gone, the scene grows and its canvas is cleared until the next
+    // frame: wait for two frames drawn at the new size before the picture.
+    const frames = await hook('frames');
+    await waitFor('two frames drawn since', (f) => window.__evoswim.frames() >= f + 2, frames);
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     writeFileSync(SCREENSHOT, await page.screenshot());
     const png = PNG.sync.read(readFileSync(SCREENSHOT));
     const viewport = page.viewportSize();
     assert.deepEqual([png.width, png.height], [viewport.width, viewport.height]);
-    // The scene's canvas, as saved: shaded water and a lit creature, not one flat colour.
+    // The scene's canvas, as saved: shaded water (blue) and a lit creature in it
+    // (orange and yellow, scene.ts's BODY and CENTRAL), not one flat colour.
     const box = await page.locator('#scene').boundingBox();
     const colours = new Set();
+    let warm = 0;
     for (let y = Math.ceil(box.y); y < Math.min(png.height, box.y + box.height); y += 4) {
       for (let x = Math.ceil(box.x); x < Math.min(png.width, box.x + box.width); x += 4) {
         const i = 4 * (y * png.width + x);
-        colours.add((png.data[i] << 16) | (png.data[i + 1] << 8) | png.data[i + 2]);
+        const [r, g, b] = [png.data[i], png.data[i + 1], png.data[i + 2]];
+        colours.add((r << 16) | (g << 8) | b);
+        if (r > b + 60) warm += 1;
       }
     }
-    assert.ok(colours.size > 200, `the scene in the screenshot has only ${colours.size} colours`);
+    assert.ok(colours.size > 50, `the scene in the screenshot has only ${colours.size} colours`);
+    assert.ok(warm >= 20, `the creature is not in the screenshot: ${warm} warm pixels in the scene`);
   });
 
   it('reaches every new control by Tab, each with a name', async () => {
