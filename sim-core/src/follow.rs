@@ -321,6 +321,14 @@ impl Follower {
     }
 
     /// The report so far; `group` from how the run ended.
+    ///
+    /// Every figure is finite by construction: the world ends a run at its first
+    /// non-finite or runaway state (`Swimmer::step`), and the figures are those of
+    /// its last good step. A figure that is not finite is therefore a fault, not a
+    /// result, and is not passed off as a plausible number such as 0: the run is
+    /// reported as blown up with the worst fitness there is, `f64::MAX` (JSON has no
+    /// infinity), so it ranks after every real run; each non-finite figure takes its
+    /// worst value too (see [`or_worst`]).
     pub fn report_as(&self, group: Group) -> FollowReport {
         let dt = self.swimmer.settings().dt as f64;
         let n = self.steps.max(1) as f64;
@@ -334,16 +342,30 @@ impl Follower {
             Group::HeadingFailure => P_HEADING + mean_rate,
             Group::BlewUp => Q_BLOW_UP + mean_rate,
         };
-        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        let (mean_dmin, mean_path_speed) = (self.sum_d / n, self.sum_vt / n);
+        let progress = self.reached as f64 / self.path.length() as f64;
+        let figures = [
+            fitness,
+            self.integral,
+            mean_dmin,
+            self.max_d,
+            progress,
+            mean_path_speed,
+        ];
+        let (group, fitness) = if figures.iter().all(|x| x.is_finite()) {
+            (group, fitness)
+        } else {
+            (Group::BlewUp, f64::MAX)
+        };
         FollowReport {
-            fitness: finite(fitness),
+            fitness,
             group,
-            integral: finite(self.integral),
+            integral: or_worst(self.integral, f64::MAX),
             steps: self.steps,
-            mean_dmin: finite(self.sum_d / n),
-            max_dmin: finite(self.max_d),
-            progress: finite(self.reached as f64 / self.path.length() as f64).clamp(0.0, 1.0),
-            mean_path_speed: finite(self.sum_vt / n),
+            mean_dmin: or_worst(mean_dmin, f64::MAX),
+            max_dmin: or_worst(self.max_d, f64::MAX),
+            progress: or_worst(progress, 0.0).clamp(0.0, 1.0),
+            mean_path_speed: or_worst(mean_path_speed, f64::MIN),
             heading_failure: self.heading_failure || group == Group::HeadingFailure,
             blew_up: group == Group::BlewUp,
             body_length: self.body_length,
@@ -358,6 +380,17 @@ impl Follower {
         } else {
             Group::Survivor
         })
+    }
+}
+
+/// `x`, or `worst` where `x` is not finite (see `Follower::report_as`): the worst a
+/// figure can be in its own sense, the largest distance or fitness (lower is
+/// better), the least progress or speed.
+fn or_worst(x: f64, worst: f64) -> f64 {
+    if x.is_finite() {
+        x
+    } else {
+        worst
     }
 }
 
@@ -542,4 +575,39 @@ pub fn combine(reports: &[FollowReport]) -> FollowReport {
 pub struct ScoredReport {
     pub index: usize,
     pub report: FollowReport,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_that_went_non_finite_is_a_blow_up_with_the_worst_fitness() {
+        // Before, a non-finite figure was reported as 0: a plausible survivor's score.
+        let path = Path::new(vec![Vec3::ZERO, Vec3::new(30.0, 0.0, 0.0)]).unwrap();
+        let mut f = Follower::new(&crate::random::random_genotype(3), path);
+        for _ in 0..20 {
+            assert!(f.step());
+        }
+        let honest = f.report_as(Group::Survivor);
+        assert_eq!(honest.group, Group::Survivor);
+        assert!(honest.fitness.is_finite() && honest.fitness < Q_BLOW_UP);
+        let real_blow_up = f.report_as(Group::BlewUp);
+        f.integral = f64::NAN;
+        let r = f.report_as(Group::Survivor);
+        assert_eq!((r.group, r.blew_up), (Group::BlewUp, true));
+        assert_eq!((r.fitness, r.integral), (f64::MAX, f64::MAX));
+        assert!((r.group, r.fitness) > (real_blow_up.group, real_blow_up.fitness));
+        // The report still crosses JSON (a worker boundary) as it is.
+        let back: FollowReport = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        assert_eq!(back, r);
+        // A non-finite distance alone does it too, and takes its own worst value.
+        f.integral = honest.integral;
+        f.sum_d = f64::INFINITY;
+        let r = f.report_as(Group::Survivor);
+        assert_eq!(
+            (r.group, r.fitness, r.mean_dmin),
+            (Group::BlewUp, f64::MAX, f64::MAX)
+        );
+    }
 }

@@ -196,6 +196,26 @@ fn a_saved_run_resumes_where_it_was() {
 }
 
 #[test]
+fn a_run_that_went_non_finite_is_a_blow_up_with_the_worst_fitness() {
+    // Before, a non-finite fitness was reported as 0: a plausible, complete run.
+    use sim_core::ga::evaluation::finished;
+    let e = finished(f64::NAN, 3.0, 120, Outcome::Complete);
+    assert_eq!(
+        (e.fitness, e.distance, e.outcome),
+        (f64::MIN, 0.0, Outcome::BlewUp)
+    );
+    let e = finished(2.0, f64::INFINITY, 120, Outcome::Complete);
+    assert_eq!((e.fitness, e.outcome), (f64::MIN, Outcome::BlewUp));
+    let real = finished(-5.0, 1.0, 40, Outcome::BlewUp);
+    assert_eq!(real.fitness, -5.0);
+    assert!(real.better_than(&e) && !e.better_than(&real));
+    assert_eq!(
+        finished(2.0, 1.0, 120, Outcome::Complete).outcome,
+        Outcome::Complete
+    );
+}
+
+#[test]
 fn the_ga_improves() {
     let run = run_to_end(
         Stage1::new(EvolveSettings {

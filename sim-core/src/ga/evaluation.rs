@@ -26,7 +26,8 @@ pub enum Outcome {
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
-    /// Equation 10 at the end of the run (or when it was cut short). Always finite.
+    /// Equation 10 at the end of the run (or when it was cut short). Always finite
+    /// (see [`finished`]).
     pub fitness: f64,
     pub distance: f64,
     pub steps: u32,
@@ -127,11 +128,36 @@ pub fn evaluate(g: &Genotype, settings: &EvalSettings, cull: Option<f64>) -> Eva
         }
     }
     let f = s.straight_fitness();
-    let fitness = f.value(s.com());
-    Evaluation {
-        fitness: if fitness.is_finite() { fitness } else { 0.0 },
-        distance: f.distance(s.com()),
-        steps: s.steps_done(),
+    finished(
+        f.value(s.com()),
+        f.distance(s.com()),
+        s.steps_done(),
         outcome,
+    )
+}
+
+/// The evaluation of a run that ended as `outcome`.
+///
+/// Its figures are finite by construction: the world ends a run at its first
+/// non-finite or runaway state (`Swimmer::step`), and the figures are those of its
+/// last good step. A figure that is not finite is therefore a fault, not a result,
+/// and is not passed off as a plausible number such as 0: the run is reported as
+/// blown up with the worst fitness there is, `f64::MIN` (JSON has no infinity), and
+/// no distance.
+pub fn finished(fitness: f64, distance: f64, steps: u32, outcome: Outcome) -> Evaluation {
+    if fitness.is_finite() && distance.is_finite() {
+        Evaluation {
+            fitness,
+            distance,
+            steps,
+            outcome,
+        }
+    } else {
+        Evaluation {
+            fitness: f64::MIN,
+            distance: 0.0,
+            steps,
+            outcome: Outcome::BlewUp,
+        }
     }
 }
