@@ -196,6 +196,52 @@ fn a_saved_run_resumes_where_it_was() {
 }
 
 #[test]
+fn tell_refuses_what_no_evaluation_of_its_own_reports() {
+    // A run of 120 steps (`small`) takes a complete evaluation of 120 steps, a cut
+    // one of at most 120, and a finite fitness only; a refused batch is refused whole.
+    let mut run = Stage1::new(small(7)).unwrap();
+    let made = |fitness: f64, steps: u32, outcome: Outcome| Evaluation {
+        fitness,
+        distance: 1.0,
+        steps,
+        outcome,
+    };
+    let cases = [
+        (2, made(f64::NAN, 120, Outcome::Complete), "individual 2 fitness: NaN is not a finite number"),
+        (3, made(f64::NEG_INFINITY, 30, Outcome::Culled), "individual 3 fitness: -inf is not a finite number"),
+        (
+            4,
+            made(1.0, 500, Outcome::Complete),
+            "individual 4 steps: 500 steps for a run to the end, but this run's evaluations are 120 steps long",
+        ),
+        (
+            5,
+            made(1.0, 121, Outcome::BlewUp),
+            "individual 5 steps: 121 steps for a run cut short, but this run's evaluations are 120 steps long",
+        ),
+        (16, made(1.0, 120, Outcome::Complete), "index: 16 is not in the population"),
+    ];
+    for (index, e, message) in cases {
+        let batch = vec![(0, made(1.0, 120, Outcome::Complete)), (index, e)];
+        assert_eq!(run.tell(batch).unwrap_err().to_string(), message);
+    }
+    assert_eq!(run.ask().len(), 16, "a refused batch left a result behind");
+    assert_eq!(run.total_evaluations, 0);
+    let good = (0..16)
+        .map(|i| {
+            let (steps, outcome) = if i % 2 == 0 {
+                (120, Outcome::Complete)
+            } else {
+                (30, Outcome::Culled)
+            };
+            (i, made(i as f64, steps, outcome))
+        })
+        .collect();
+    assert!(run.tell(good).unwrap());
+    assert_eq!(run.history[0].best, 14.0);
+}
+
+#[test]
 fn a_run_that_went_non_finite_is_a_blow_up_with_the_worst_fitness() {
     // Before, a non-finite fitness was reported as 0: a plausible, complete run.
     use sim_core::ga::evaluation::finished;

@@ -14,12 +14,13 @@ fn creature(name: &str) -> Genotype {
     Genotype::from_json(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
+/// A made-up report of a run of 100 steps: a survivor ran them all, a failure 10.
 fn report(group: Group, fitness: f64) -> FollowReport {
     FollowReport {
         fitness,
         group,
         integral: fitness,
-        steps: 10,
+        steps: if group == Group::Survivor { 100 } else { 10 },
         mean_dmin: 0.0,
         max_dmin: 0.0,
         progress: 0.0,
@@ -78,6 +79,55 @@ fn groups_rank_survivors_then_heading_failures_then_blow_ups() {
     assert_eq!(run.generation, 1);
     // Elites (20% of 6 = 1): the best survivor's weights lead the new population.
     assert_eq!(run.population[0], champion.weights);
+}
+
+#[test]
+fn tell_refuses_what_no_run_of_its_own_reports() {
+    // Before, a NaN fitness was taken and the generation's sort panicked, and a
+    // report of a run of another length was taken as this run's.
+    let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(30.0, 0.0, 0.0)]).unwrap();
+    let settings = TrainSettings {
+        population: 3,
+        generations: 2,
+        steps: 100,
+        ..Default::default()
+    };
+    let mut run = Stage2::new(settings, &creature("swimmer-seed2"), &path).unwrap();
+    let cases = [
+        (1, report(Group::Survivor, f64::NAN), "individual 1 fitness: NaN is not a finite number"),
+        (2, report(Group::HeadingFailure, f64::INFINITY), "individual 2 fitness: inf is not a finite number"),
+        (
+            0,
+            FollowReport { steps: 99, ..report(Group::Survivor, 1.0) },
+            "individual 0 steps: 99 steps for a run to the end, but this run's evaluations are 100 steps long",
+        ),
+        (
+            0,
+            FollowReport { steps: 101, ..report(Group::BlewUp, 2.0e6) },
+            "individual 0 steps: 101 steps for a run cut short, but this run's evaluations are 100 steps long",
+        ),
+        (3, report(Group::Survivor, 1.0), "index: 3 is not in the population"),
+    ];
+    for (index, r, message) in cases {
+        // Alone, and after a good report in the same batch, which is refused with it.
+        let e = run.tell(vec![(index, r.clone())]).unwrap_err();
+        assert_eq!(e.to_string(), message);
+        let batch = vec![
+            (if index == 0 { 1 } else { 0 }, report(Group::Survivor, 1.0)),
+            (index, r),
+        ];
+        assert_eq!(run.tell(batch).unwrap_err().to_string(), message);
+    }
+    // Nothing refused was kept: the generation still waits for all three.
+    assert_eq!(run.ask().len(), 3);
+    assert_eq!(run.total_evaluations, 0);
+    let good = vec![
+        (0, report(Group::Survivor, 2.0)),
+        (1, report(Group::BlewUp, 2.0e6)),
+        (2, report(Group::Survivor, -1.0)),
+    ];
+    assert!(run.tell(good).unwrap());
+    assert_eq!(run.history[0].best, -1.0);
 }
 
 #[test]

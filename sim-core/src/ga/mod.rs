@@ -17,6 +17,7 @@ pub mod stage2;
 pub mod vector;
 
 use crate::error::InputError;
+use std::cmp::Ordering;
 
 /// The bounds every GA run shares: population 2 to 10,000, 1 to 100,000
 /// generations, and a valid run length and time step.
@@ -43,26 +44,76 @@ pub fn check_run(
 }
 
 /// Puts told results into a generation's slots (any order, any batches), counting
-/// each individual's first evaluation; `check` may refuse a result. Returns true
-/// when every slot is filled.
+/// each individual's first evaluation; `check` may refuse a result (its error then
+/// names the individual), and a batch with one refused result is refused whole.
+/// Returns true when every slot is filled.
 pub fn record<T>(
     slots: &mut [Option<T>],
     total: &mut u64,
     results: Vec<(usize, T)>,
     check: impl Fn(&T) -> Result<(), InputError>,
 ) -> Result<bool, InputError> {
-    for (i, r) in results {
-        if i >= slots.len() {
+    for (i, r) in &results {
+        if *i >= slots.len() {
             return Err(InputError::new(
                 "index",
                 format!("{i} is not in the population"),
             ));
         }
-        check(&r)?;
+        check(r).map_err(|e| InputError::new(format!("individual {i} {}", e.field), e.message))?;
+    }
+    for (i, r) in results {
         if slots[i].is_none() {
             *total += 1;
         }
         slots[i] = Some(r);
     }
     Ok(slots.iter().all(|e| e.is_some()))
+}
+
+/// Refuses a told fitness that is not a finite number. Ranking, roulette and the
+/// history order and add fitnesses, and a NaN has no place in an order; no
+/// evaluation of ours reports one (each stage's evaluation reports a run that went
+/// non-finite as a blow-up with the worst fitness), so one told is a fault.
+pub fn check_fitness(fitness: f64) -> Result<(), InputError> {
+    if fitness.is_finite() {
+        Ok(())
+    } else {
+        Err(InputError::new(
+            "fitness",
+            format!("{fitness} is not a finite number"),
+        ))
+    }
+}
+
+/// Refuses a told run whose length (`steps`) cannot be one of this run's: one that
+/// `ran_to_the_end` must have run exactly `length` steps, one cut short at most
+/// that many. Catches a result of another run, e.g. one with other settings.
+pub fn check_length(steps: u64, ran_to_the_end: bool, length: u64) -> Result<(), InputError> {
+    let fits = if ran_to_the_end {
+        steps == length
+    } else {
+        steps <= length
+    };
+    if fits {
+        return Ok(());
+    }
+    let what = if ran_to_the_end {
+        "a run to the end"
+    } else {
+        "a run cut short"
+    };
+    Err(InputError::new(
+        "steps",
+        format!("{steps} steps for {what}, but this run's evaluations are {length} steps long"),
+    ))
+}
+
+/// Orders two fitnesses that `check_fitness` let through: as `partial_cmp` would
+/// (-0 and 0 tie, so the caller's tie-break decides), but as a total order, so a
+/// sort can never panic or come out inconsistent.
+pub fn cmp_fitness(a: f64, b: f64) -> Ordering {
+    // Adding 0 turns -0 into +0 (IEEE 754, rounding to nearest) and leaves every
+    // other value as it is.
+    (a + 0.0).total_cmp(&(b + 0.0))
 }

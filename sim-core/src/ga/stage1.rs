@@ -226,17 +226,18 @@ impl Stage1 {
 
     /// Takes back evaluations (in any order, in any batches). When the generation is
     /// complete, records it and breeds the next. Returns true if a generation ended.
+    /// Refuses, naming the individual, an index outside the population, a fitness
+    /// that is not finite, and a run of a length this run's evaluations cannot have
+    /// (a complete one of other than `settings.steps` steps, or any of more).
     pub fn tell(&mut self, results: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
+        let length = u64::from(self.settings.steps);
         let full = crate::ga::record(
             &mut self.evaluations,
             &mut self.total_evaluations,
             results,
             |e: &Evaluation| {
-                if e.fitness.is_finite() {
-                    Ok(())
-                } else {
-                    Err(InputError::new("fitness", "is not finite"))
-                }
+                crate::ga::check_fitness(e.fitness)?;
+                crate::ga::check_length(u64::from(e.steps), e.complete(), length)
             },
         )?;
         if self.is_done() || !full {
@@ -314,9 +315,9 @@ impl Stage1 {
                 self.evaluations[a].as_ref().unwrap(),
                 self.evaluations[b].as_ref().unwrap(),
             );
-            (eb.complete(), eb.fitness)
-                .partial_cmp(&(ea.complete(), ea.fitness))
-                .unwrap_or(std::cmp::Ordering::Equal)
+            eb.complete()
+                .cmp(&ea.complete())
+                .then(crate::ga::cmp_fitness(eb.fitness, ea.fitness))
                 .then(a.cmp(&b))
         });
         order

@@ -327,12 +327,23 @@ impl Stage2 {
             .collect()
     }
 
+    /// Takes back reports (in any order, in any batches). When the generation is
+    /// complete, records it and breeds the next. Returns true if a generation ended.
+    /// Refuses, naming the individual, an index outside the population, a fitness
+    /// that is not finite, and a run of a length this run's cannot have: a survivor
+    /// runs every step on every path (`settings.steps` times the paths), a failure
+    /// at most that many.
     pub fn tell(&mut self, results: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
+        let paths = 1 + self.extra_paths.len() as u64;
+        let length = u64::from(self.settings.steps) * paths;
         let full = crate::ga::record(
             &mut self.evaluations,
             &mut self.total_evaluations,
             results,
-            |_: &FollowReport| Ok(()),
+            |r: &FollowReport| {
+                crate::ga::check_fitness(r.fitness)?;
+                crate::ga::check_length(u64::from(r.steps), r.group == Group::Survivor, length)
+            },
         )?;
         if self.is_done() || !full {
             return Ok(false);
@@ -349,9 +360,10 @@ impl Stage2 {
             .collect();
         let mut order: Vec<usize> = (0..reports.len()).collect();
         order.sort_by(|&a, &b| {
-            key(&reports[a])
-                .partial_cmp(&key(&reports[b]))
-                .unwrap()
+            let (ra, rb) = (&reports[a], &reports[b]);
+            ra.group
+                .cmp(&rb.group)
+                .then(crate::ga::cmp_fitness(ra.fitness, rb.fitness))
                 .then(a.cmp(&b))
         });
         let count = |g| reports.iter().filter(|r| r.group == g).count();
