@@ -341,9 +341,16 @@ impl Training {
         serde_json::to_string(&idx).expect("serialises")
     }
 
-    /// The weight vector of individual `index`.
-    pub fn weights(&self, index: usize) -> Vec<f32> {
-        self.0.population.get(index).cloned().unwrap_or_default()
+    /// The weight vector of individual `index`; throws a one-line error for an
+    /// index outside the population (an empty vector would be a brain of no weights).
+    pub fn weights(&self, index: usize) -> Result<Vec<f32>, JsError> {
+        let population = &self.0.population;
+        population.get(index).cloned().ok_or_else(|| {
+            err(sim_core::error::InputError::new(
+                "index",
+                format!("{index} is not in the population of {}", population.len()),
+            ))
+        })
     }
 
     /// What a pool worker needs to evaluate this generation's brains:

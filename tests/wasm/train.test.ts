@@ -188,4 +188,59 @@ describe('stage 2 training through the coordinator', () => {
       }),
     ).toThrow(/evaluation failed: boom line 2; training stopped/);
   });
+
+  it('refuses the weights of an index outside the population with one line', () => {
+    // Before, a bad index gave an empty vector: a brain of no weights, handed out as if real.
+    const t = Training.create(JSON.stringify(SMALL), readFileSync(CREATURE, 'utf8'), readFileSync(PATH, 'utf8'));
+    try {
+      expect(t.weights(SMALL.population - 1).length).toBeGreaterThan(0);
+      expect(() => t.weights(SMALL.population)).toThrow(/^index: 6 is not in the population of 6$/);
+    } finally {
+      t.free();
+    }
+  });
+
+  it('stops with one line when a brain cannot be handed out', () => {
+    const posts: FromTrainer[] = [];
+    const sent: EvalBrainsMessage[] = [];
+    const made: Training[] = [];
+    const trainer = new Trainer({
+      // A run that asks for the weights one past each index it hands out.
+      create: (s, g, p) => {
+        const t = Training.create(s, g, p);
+        made.push(t);
+        return {
+          ask: () => t.ask(),
+          weights: (index) => t.weights(index + SMALL.population),
+          contextJson: () => t.contextJson(),
+          tellJson: (json) => t.tellJson(json),
+          generation: () => t.generation(),
+          generations: () => t.generations(),
+          isDone: () => t.isDone(),
+          historyJson: () => t.historyJson(),
+          championGenomeJson: () => t.championGenomeJson(),
+          stateJson: () => t.stateJson(),
+          free: () => t.free(),
+        };
+      },
+      restore: () => {
+        throw new Error('not in this test');
+      },
+      post: (m) => posts.push(m),
+      spawn: () => {},
+      respawn: () => {},
+      send: (_worker, msg) => {
+        if (msg.type === 'eval-brains') sent.push(msg);
+      },
+    });
+    trainers.push(trainer);
+    trainer.fromPage({ type: 'train-start', settings: SMALL, genome: readFileSync(CREATURE, 'utf8'), path: readFileSync(PATH, 'utf8'), workers: 1 });
+    trainer.fromEvaluator(0, { type: 'eval-ready' });
+    expect(made).toHaveLength(1);
+    expect(sent).toEqual([]);
+    const errors = posts.filter((m) => m.type === 'train-error').map((m) => m.message);
+    expect(errors).toHaveLength(1);
+    expect(errors[0]).toMatch(/^a brain could not be handed out: index: \d+ is not in the population of 6; training stopped$/);
+    expect(trainer.phase).toBe('stopped');
+  });
 });

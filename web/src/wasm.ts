@@ -369,6 +369,7 @@ export class Training extends GaRun<pkg.Training> {
     return JSON.parse(this.live.ask_json()) as number[];
   }
 
+  /** The weight vector of individual `index`. Throws a one-line Error for an index outside the population. */
   weights(index: number): Float32Array {
     return this.live.weights(index);
   }

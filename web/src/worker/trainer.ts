@@ -28,6 +28,7 @@ import { WatchGate } from './watch-gate';
 /** What the coordinator needs of a run (web/src/wasm.ts's `Training`). */
 export interface TrainingLike {
   ask(): number[];
+  /** Throws an Error with a one-line message for an index outside the population. */
   weights(index: number): Float32Array;
   contextJson(): string;
   tellJson(resultsJson: string): boolean;
@@ -231,16 +232,20 @@ export class Trainer {
   #pump(): void {
     const run = this.#run;
     if (!run || run.phase !== 'running' || !run.schedule || run.gate.held) return;
-    this.#pool.pump(
-      run.schedule,
-      this.#runs,
-      () => run.training.generation(),
-      (k, id, taken) => {
-        const items = taken.map(({ index }) => ({ index, weights: run.training.weights(index) }));
-        this.#deps.send(k, { type: 'eval-brains', batch: id, context: run.context, items });
-      },
-      run.steps,
-    );
+    try {
+      this.#pool.pump(
+        run.schedule,
+        this.#runs,
+        () => run.training.generation(),
+        (k, id, taken) => {
+          const items = taken.map(({ index }) => ({ index, weights: run.training.weights(index) }));
+          this.#deps.send(k, { type: 'eval-brains', batch: id, context: run.context, items });
+        },
+        run.steps,
+      );
+    } catch (e) {
+      this.#stop(`a brain could not be handed out: ${errorText(e)}`);
+    }
   }
 
   /** The generation under way, for `GenerationWork`. */
