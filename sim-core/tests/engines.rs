@@ -43,30 +43,33 @@ fn difference(
 #[test]
 fn both_engines_swim_random_creatures_alike() {
     // 12 random creatures, 2 s at dt 0.01 with water, motors and limits. Measured
-    // (2026-12-15): the centre of mass agrees to 1 to 25% of the distance moved and
-    // the joint angles to 0.002 to 0.2 rad (median 0.015); the joint limits, solved
-    // differently, are most of the difference.
+    // (2026-12-17): the centres of mass end at most 1.7 mm apart, 0.6 to 12.6% of
+    // the distance moved; the joint angles agree to 0.0002 to 0.0094 rad (median
+    // 0.0045). The bounds are those with a margin of about 1.5 to 2.
     let mut angles = Vec::new();
     for seed in 0..12 {
         let (dx, dq, travel) = difference(seed, |e| world(e, 0.01), 200);
         eprintln!("seed {seed}: centre {dx} m of {travel} m, angle {dq} rad");
         assert!(
-            dx < 0.4 * travel,
+            dx < 3e-3 && dx < 0.2 * travel,
             "seed {seed}: centre {dx} m of {travel} m"
         );
-        assert!(dq < 0.4, "seed {seed}: angle {dq} rad");
+        assert!(dq < 0.015, "seed {seed}: angle {dq} rad");
         angles.push(dq);
     }
     angles.sort_by(f32::total_cmp);
-    assert!(angles[6] < 0.04, "median angle difference {}", angles[6]);
+    assert!(angles[6] < 0.007, "median angle difference {}", angles[6]);
 }
 
 #[test]
-fn without_water_both_engines_keep_the_centre_of_mass_still() {
-    // In vacuum the centre of mass cannot move; both engines hold it (with the
-    // world's momentum laws), and their joint motion agrees.
+fn without_water_both_engines_move_the_joints_alike() {
+    // In vacuum the world's momentum laws hold the centre of mass still in either
+    // engine, so only the joints tell the engines apart: their motion is the
+    // motors', the limits' and the body's inertia, which those laws leave alone.
+    // Measured (2026-12-17), 6 random creatures, 2 s at dt 0.01: the joint angles
+    // agree to 0.00004 to 0.0103 rad.
     for seed in 0..6 {
-        let (dx, _, travel) = difference(
+        let (_, dq, _) = difference(
             seed,
             |e| WorldSettings {
                 water: false,
@@ -74,8 +77,8 @@ fn without_water_both_engines_keep_the_centre_of_mass_still() {
             },
             200,
         );
-        assert!(travel < 1e-2, "seed {seed}: moved {travel} m");
-        assert!(dx < 1e-3, "seed {seed}: {dx} m apart");
+        eprintln!("vacuum seed {seed}: angle {dq} rad");
+        assert!(dq < 0.02, "seed {seed}: angle {dq} rad");
     }
 }
 

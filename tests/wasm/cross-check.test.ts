@@ -8,7 +8,6 @@ import { randomGenome } from '../../web/src/wasm';
 import { CONTRACT_FIELDS, NATIVE, REFERENCE, ROOT, SWIM_WASM, initWasm } from './helpers';
 
 let dir: string;
-let creature: string;
 let random: string;
 
 beforeAll(() => {
@@ -16,8 +15,8 @@ beforeAll(() => {
   dir = mkdtempSync(join(tmpdir(), 'evoswim-cross-'));
   random = join(dir, 'random-7.json');
   writeFileSync(random, randomGenome(7n));
-  // The shipped reference creature once it exists; until then a random one.
-  creature = existsSync(REFERENCE) ? REFERENCE : random;
+  // The shipped benchmark creature: without it this check would quietly compare something else.
+  if (!existsSync(REFERENCE)) throw new Error(`${REFERENCE} is missing: the cross-check swims the shipped reference creature`);
 });
 
 afterAll(() => {
@@ -39,7 +38,7 @@ describe('swim: native CLI and wasm under Node', () => {
     ['50 steps at dt 0.02', '50', '0.02'],
   ] as const) {
     it(`print the same bytes (${label})`, () => {
-      for (const file of [creature, random]) {
+      for (const file of [REFERENCE, random]) {
         const args = ['--creature', file, '--steps', steps, ...(dt ? ['--dt', dt] : [])];
         const expected = native(['swim', ...args]);
         const got = viaWasm(args);
