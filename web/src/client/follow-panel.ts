@@ -7,9 +7,6 @@ import { fetchShipped } from './gallery';
 import type { ShowController } from './show';
 import { element } from './dom';
 
-/** The trained follower that may ship (made by `evoswim train` on the s-curve); offered when present. */
-const SHIPPED_FOLLOWER = 'creatures/s-curve-follower.json';
-
 export class FollowPanel {
   readonly #errors: ErrorSink;
   readonly #show: ShowController;
@@ -43,12 +40,8 @@ export class FollowPanel {
       if (this.#trained === null) throw new Error('nothing has been trained in this page yet');
       return { genome: this.#trained, name: 'the creature trained here' };
     }
-    try {
-      return { genome: await fetchShipped(v), name: label };
-    } catch (e) {
-      if (v === SHIPPED_FOLLOWER) throw new Error(`${SHIPPED_FOLLOWER} is not shipped with this build; train one here instead`);
-      throw e;
-    }
+    // A shipped file (the s-curve follower among them) that cannot be fetched says which and why.
+    return { genome: await fetchShipped(v), name: label };
   }
 
   /** "Swim the path": the chosen creature on the editor's path. */
