@@ -100,10 +100,10 @@ impl DragCoefficients {
 ///   coordinates) cannot overshoot in any mode if `dt lambda_max(M^-1 D) <= 1`, and
 ///   `lambda_max <= sum of c_i / m_i` (joined to others a part's effective inverse
 ///   mass only shrinks). Dividing by `1 + parts * x_i` makes each term below
-///   `1 / (parts dt)`, so the sum stays below `1 / dt`. Measured on an evolved
-///   9-part swimmer: with the lone-part factor it swam 34 m in 500 steps at dt 0.05
-///   but 7 m at dt 0.01 (the GA had bred for the overshoot); with this one, 6.6 m
-///   and 7.0 m.
+///   `1 / (parts dt)`, so the sum stays below `1 / dt`. With the lone-part factor
+///   the GA bred a swimmer for the overshoot, one that swam several times as far at
+///   dt 0.05 as at dt 0.01; with this one it swims about as far at both (the
+///   figures: BENCHMARKS.md, "Stage 1, the paper's budget").
 ///
 /// As dt goes to 0 the factor goes to 1: the drag is equations 2 to 9 unchanged.
 pub fn limited_drag(

@@ -39,8 +39,9 @@ pub const SATURATION_ANGLE: f32 = 0.5;
 /// rad/s, whatever parts it joins. The damping is critical for that inertia. So
 /// the physics resolves every motor: the error-controlled steps are a fraction of T.
 /// (Before, strength scaled with the larger radius and stiffness with strength
-/// alone: a thin limb on a thick body got a motor of 741 rad/s, and the evolved
-/// gaits were the coarse step's, not the water's; docs/model.md.)
+/// alone: a thin limb on a thick body got a motor far quicker than the step, and
+/// the evolved gaits were the coarse step's, not the water's; the figures are in
+/// docs/model.md, "Motors and muscles".)
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Muscle {

@@ -25,7 +25,7 @@ export function version(): string {
   return pkg.version();
 }
 
-/** The result of straight swimming (`evoswim swim`); see CONTRACT.md. */
+/** The result of straight swimming (`evoswim swim`): the fields of sim-core's `swim::SwimReport` that the page reads. */
 export interface SwimResult {
   distance: number;
   fitness: number;

@@ -1,4 +1,4 @@
-//! `evoswim`: the command line of the contract (`../shared/CONTRACT.md`).
+//! `evoswim`: the command line that README.md's "The command line" describes.
 //!
 //! One JSON object on stdout; progress on stderr; exit 0 on success, 2 on bad input
 //! with one `error:` line naming the file or flag and the field.
