@@ -25,7 +25,7 @@ export function version(): string {
   return pkg.version();
 }
 
-/** The result of straight swimming (`evoswim swim`); see CONTRACT.md. */
+/** The result of straight swimming (`evoswim swim`): the fields of sim-core's `swim::SwimReport` that the page reads. */
 export interface SwimResult {
   distance: number;
   fitness: number;
@@ -369,6 +369,7 @@ export class Training extends GaRun<pkg.Training> {
     return JSON.parse(this.live.ask_json()) as number[];
   }
 
+  /** The weight vector of individual `index`. Throws a one-line Error for an index outside the population. */
   weights(index: number): Float32Array {
     return this.live.weights(index);
   }
