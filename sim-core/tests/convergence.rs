@@ -169,3 +169,53 @@ fn the_papers_step_differs_from_the_reference() {
         r.distance
     );
 }
+
+/// The shipped follower at the default physics and at the reference, on its
+/// training path and on two it never saw (issue 7's target: progress >= 0.9 and a
+/// mean distance within a body length). Returns (default, reference).
+fn follows(path_name: &str) -> (sim_core::follow::FollowReport, sim_core::follow::FollowReport) {
+    use sim_core::follow::{follow, report_settings};
+    let g = shipped("s-curve-follower.json");
+    let p = format!("{}/../public/paths/{path_name}.json", env!("CARGO_MANIFEST_DIR"));
+    let path =
+        sim_core::path::Path::from_json(&read_text_file(std::path::Path::new(&p)).unwrap()).unwrap();
+    let mut out = Vec::new();
+    for physics in [PhysicsSettings::default(), reference()] {
+        let (settings, place) = report_settings(&g, &path, None, &physics).unwrap();
+        out.push(follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ()));
+    }
+    let r = out.pop().unwrap();
+    let d = out.pop().unwrap();
+    assert!(!d.blew_up && !r.blew_up, "{path_name}: blew up");
+    assert!(
+        (d.progress - r.progress).abs() <= 0.05,
+        "{path_name}: progress {} by default, {} refined",
+        d.progress,
+        r.progress
+    );
+    assert!(
+        agrees(d.mean_dmin, r.mean_dmin, 0.1 * d.body_length as f64),
+        "{path_name}: mean distance {} m by default, {} m refined",
+        d.mean_dmin,
+        r.mean_dmin
+    );
+    assert!(r.max_penetration <= 0.01, "{path_name}: {} m", r.max_penetration);
+    (d, r)
+}
+
+#[test]
+fn the_shipped_follower_converges_and_follows_paths_it_never_saw() {
+    // The heart's cusp is where it turns off the path and does not come back
+    // (progress about 0.62); what it does there must still be the water's.
+    follows("heart");
+    for name in ["s-curve", "spiral"] {
+        let (_, r) = follows(name);
+        assert!(r.progress >= 0.9, "{name}: progress {}", r.progress);
+        assert!(
+            r.mean_dmin <= r.body_length as f64,
+            "{name}: {} m from the path, body length {}",
+            r.mean_dmin,
+            r.body_length
+        );
+    }
+}

@@ -65,8 +65,8 @@ describe('originOf', () => {
     });
     const f = originOf(provenanceOf(read('creatures/s-curve-follower.json')), null);
     expect(f.how).toBe('trained (stage 2)');
-    expect(f.seed).toBe(1);
-    expect(f.madeBy).toMatch(/^evoswim train --creature public\/creatures\/swimmer-seed2\.json/);
+    expect(f.seed).toBe(2);
+    expect(f.madeBy).toMatch(/^evoswim train --creature public\/creatures\/swimmer-seed8\.json/);
     expect(originOf({ made_by: 'evoswim random --seed 130', seed: 130 }, null)).toEqual({ seed: 130, madeBy: 'evoswim random --seed 130', how: 'random' });
   });
 
