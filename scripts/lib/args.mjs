@@ -1,6 +1,6 @@
 // Argument parsing for the Node command lines over the WebAssembly build
 // (swim-wasm.mjs and friends), with the native `evoswim` CLI's rules, ranges and
-// wording (sim-core/src/bin/evoswim/args.rs).
+// wording (cli/src/args.rs).
 
 export const MAX_STEPS = 1_000_000;
 export const MIN_DT = 1e-4;

@@ -1,11 +1,10 @@
 //! Does a creature swim the same at dt 0.05 as at finer steps? Distance and mean
 //! kinetic energy under several world settings: `cargo run --release --example dt_transfer -- FILE`.
-use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
 use sim_core::world::{Swimmer, WorldSettings};
 fn main() {
     let path = std::env::args().nth(1).unwrap();
-    let g = Genotype::from_json(&read_text_file(std::path::Path::new(&path)).unwrap()).unwrap();
+    let g = Genotype::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let base = WorldSettings::default();
     let cases: Vec<(&str, WorldSettings)> = vec![
         ("default dt .05", base.clone()),

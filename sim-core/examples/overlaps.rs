@@ -1,13 +1,12 @@
 //! Which parts of a creature overlap at birth and after a swim:
 //! `cargo run --release --example overlaps -- FILE...`
-use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
 use sim_core::physics::contact::overlap;
 use sim_core::world::{Swimmer, WorldSettings};
 
 fn main() {
     for path in std::env::args().skip(1) {
-        let g = Genotype::from_json(&read_text_file(std::path::Path::new(&path)).unwrap()).unwrap();
+        let g = Genotype::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let mut s = Swimmer::new(&g, &WorldSettings::default());
         let parents: Vec<Option<usize>> = s.phenotype().parts.iter().map(|p| p.parent).collect();
         let show = |s: &Swimmer, when: &str| {

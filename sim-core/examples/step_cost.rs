@@ -1,6 +1,5 @@
 //! Where a step's time goes: the reference creature's cost per step with parts of
 //! the step switched off (`cargo run --release --example step_cost`).
-use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
 use sim_core::world::{Swimmer, WorldSettings};
 use std::time::Instant;
@@ -9,7 +8,7 @@ fn main() {
     let path = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "public/creatures/reference.json".into());
-    let g = Genotype::from_json(&read_text_file(std::path::Path::new(&path)).unwrap()).unwrap();
+    let g = Genotype::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
     let base = WorldSettings::default();
     let cases = [
         ("default", base.clone()),

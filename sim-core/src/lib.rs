@@ -11,7 +11,6 @@ pub mod development;
 pub mod drag;
 pub mod error;
 pub mod exact;
-pub mod files;
 pub mod fitness;
 pub mod follow;
 pub mod ga;

@@ -38,8 +38,6 @@ pub const MAX_EDGES: usize = 64;
 pub const PHASE: (f32, f32) = (0.0, 1.0);
 /// Section 6: a part faster than this (m/s) has blown up.
 pub const BLOW_UP_SPEED: f32 = 1000.0;
-/// Ours: the largest file we read as a genome or path (bytes).
-pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// True if `x` is finite and within `[lo, hi]`.
 pub fn within(x: f32, (lo, hi): (f32, f32)) -> bool {

@@ -4,7 +4,6 @@
 //! steps under each 0.05 s step) within 10% or a tenth of a body length, for every
 //! shipped creature, random ones, and the champions of short fresh evolutions; those
 //! champions must also swim somewhere; parts must stay solid.
-use sim_core::files::read_text_file;
 use sim_core::ga::evaluation::{evaluate, EvalSettings};
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
 use sim_core::genotype::Genotype;
@@ -54,7 +53,7 @@ fn converges(name: &str, g: &Genotype, steps: u32) -> (SwimReport, SwimReport) {
 
 fn shipped(name: &str) -> Genotype {
     let p = format!("{}/../public/creatures/{name}", env!("CARGO_MANIFEST_DIR"));
-    Genotype::from_json(&read_text_file(std::path::Path::new(&p)).unwrap()).unwrap()
+    Genotype::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap()
 }
 
 #[test]

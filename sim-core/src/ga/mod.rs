@@ -1,7 +1,7 @@
 //! The genetic algorithm of stage 1 (paper sections 6 and 8), ask/tell.
 //!
 //! [`stage1::Stage1`] proposes a population (`ask`), evaluation happens elsewhere
-//! (rayon natively, a pool of Web Workers in the browser) through
+//! (a rayon pool in the `evoswim` command line, Web Workers in the browser) through
 //! [`evaluation::evaluate`], and fitness comes back (`tell`). The genome is
 //! `crate::genotype`; each operator lives in its own module and takes the RNG it
 //! uses; every child's RNG is seeded from (run seed, generation, index), so the

@@ -3,12 +3,13 @@
 //! One JSON object on stdout; progress on stderr; exit 0 on success, 2 on bad input
 //! with one `error:` line naming the file or flag and the field.
 mod args;
+mod files;
 mod generations;
 mod progress;
 
 use args::{Args, Fail};
+use files::read_text_file;
 use sim_core::drag::{DragCoefficients, DragForm};
-use sim_core::files::read_text_file;
 use sim_core::genotype::Genotype;
 use sim_core::physics::integrator::Integrator;
 use sim_core::random::random_genotype;

@@ -1,9 +1,11 @@
 //! Reading untrusted files with a size bound, so a 100 MB file or `/dev/zero` is
 //! refused at once instead of eating memory.
-use crate::error::InputError;
-use crate::ranges::MAX_FILE_BYTES;
+use sim_core::error::InputError;
 use std::io::Read;
 use std::path::Path;
+
+/// The largest file we read as a genome, path or settings (bytes).
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
 /// Reads a UTF-8 text file of at most `MAX_FILE_BYTES` bytes.
 pub fn read_text_file(path: &Path) -> Result<String, InputError> {

@@ -116,7 +116,7 @@ pub fn parse_f32(name: &str, v: &str, lo: f32, hi: f32) -> Result<f32, Fail> {
 /// settings and the names of the fields the file gave. Errors name the file and
 /// the field, in one line.
 pub fn settings_file<T: serde::de::DeserializeOwned>(path: &str) -> Result<(T, Vec<String>), Fail> {
-    let text = sim_core::files::read_text_file(std::path::Path::new(path))
+    let text = crate::files::read_text_file(std::path::Path::new(path))
         .map_err(|e| format!("{path}: {e}"))?;
     let settings: T = sim_core::error::parse_json(&text).map_err(|e| format!("{path}: {e}"))?;
     let given = match serde_json::from_str::<serde_json::Value>(&text) {

@@ -1,0 +1,151 @@
+//! The `train` and `follow` commands: deterministic whatever `--threads`, the
+//! contract's fields, and bad paths and brains refused in one line.
+use sim_core::genotype::Genotype;
+use std::process::Command;
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_evoswim")
+}
+
+#[test]
+fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields() {
+    let dir = std::env::temp_dir().join(format!("evoswim-stage2-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let creature = format!(
+        "{}/../public/creatures/swimmer-seed2.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let path = format!(
+        "{}/../public/paths/s-curve.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut outs = Vec::new();
+    for t in ["1", "2"] {
+        let out = dir.join(format!("f{t}.json"));
+        let o = Command::new(bin())
+            .args([
+                "train",
+                "--creature",
+                &creature,
+                "--path",
+                &path,
+                "--seed",
+                "4",
+                "--population",
+                "8",
+                "--generations",
+                "2",
+                "--steps",
+                "150",
+                "--threads",
+                t,
+                "--quiet",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        for k in [
+            "best_fitness",
+            "survivors",
+            "generations",
+            "seconds",
+            "history",
+        ] {
+            assert!(r.get(k).is_some(), "train lacks {k}");
+        }
+        assert!(r["history"][0].get("survivors").is_some());
+        let g = Genotype::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert!(g.brain.is_some());
+        outs.push((r["history"].clone(), g.brain));
+    }
+    assert_eq!(outs[0], outs[1]);
+    let o = Command::new(bin())
+        .args(["follow", "--creature"])
+        .arg(dir.join("f1.json"))
+        .args(["--path", &path, "--steps", "100"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "mean_dmin",
+        "max_dmin",
+        "progress",
+        "mean_path_speed",
+        "heading_failure",
+        "blew_up",
+        "steps",
+        "body_length",
+    ] {
+        assert!(r.get(k).is_some(), "follow lacks {k}");
+    }
+    assert_eq!(r["brain"], true);
+}
+
+#[test]
+fn bad_paths_and_brains_are_refused() {
+    let dir = std::env::temp_dir().join(format!("evoswim-stage2-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let creature = format!(
+        "{}/../public/creatures/swimmer-seed2.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let bad_path = dir.join("bad-path.json");
+    std::fs::write(
+        &bad_path,
+        r#"{"format":"evoswim-path","version":1,"points":[[0,0,0]]}"#,
+    )
+    .unwrap();
+    let mut g: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&creature).unwrap()).unwrap();
+    g["brain"] = serde_json::json!({"hidden": 3, "weights": [0.0, 1.0]});
+    let bad_brain = dir.join("bad-brain.json");
+    std::fs::write(&bad_brain, g.to_string()).unwrap();
+    let path = format!("{}/../public/paths/spiral.json", env!("CARGO_MANIFEST_DIR"));
+    for (args, needle) in [
+        (
+            vec![
+                "follow",
+                "--creature",
+                &creature,
+                "--path",
+                bad_path.to_str().unwrap(),
+            ],
+            "points",
+        ),
+        (
+            vec![
+                "follow",
+                "--creature",
+                bad_brain.to_str().unwrap(),
+                "--path",
+                &path,
+            ],
+            "brain.weights",
+        ),
+        (vec!["follow", "--creature", &creature], "--path"),
+        (
+            vec![
+                "train",
+                "--creature",
+                &creature,
+                "--path",
+                &path,
+                "--out",
+                "/tmp/x.json",
+            ],
+            "--seed",
+        ),
+    ] {
+        let o = Command::new(bin()).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.starts_with("error: ") && err.lines().count() == 1 && err.contains(needle),
+            "{err}"
+        );
+    }
+}
