@@ -1,114 +1,439 @@
-//! A small strict argument parser: every flag known, every value checked, and
-//! each problem a one-line error naming the flag.
-use std::collections::BTreeMap;
-
-pub struct Args {
-    values: BTreeMap<String, String>,
-    flags: Vec<String>,
-}
+//! The command line's flags, declared with clap: every flag known, every value
+//! checked as it is parsed, and each problem one line naming the flag
+//! ([`one_line`]) instead of clap's own error with its usage.
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::error::{ContextKind, ContextValue, ErrorKind};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
+use sim_core::physics::integrator::Integrator;
+use sim_core::physics::EngineKind;
+use sim_core::swim::MAX_STEPS;
 
 pub type Fail = String;
 
-impl Args {
-    /// `valued`: flags that take a value; `switches`: flags that do not.
-    pub fn parse(raw: &[String], valued: &[&str], switches: &[&str]) -> Result<Args, Fail> {
-        let mut values = BTreeMap::new();
-        let mut flags = Vec::new();
-        let mut i = 0;
-        while i < raw.len() {
-            let a = &raw[i];
-            let (name, inline) = match a.split_once('=') {
-                Some((n, v)) if n.starts_with("--") => (n.to_string(), Some(v.to_string())),
-                _ => (a.clone(), None),
-            };
-            if valued.contains(&name.as_str()) {
-                let v = match inline {
-                    Some(v) => v,
-                    None => {
-                        i += 1;
-                        raw.get(i)
-                            .cloned()
-                            .ok_or_else(|| format!("{name}: needs a value"))?
-                    }
-                };
-                if values.insert(name.clone(), v).is_some() {
-                    return Err(format!("{name}: given twice"));
-                }
-            } else if switches.contains(&name.as_str()) {
-                flags.push(name);
-            } else if name.starts_with('-') {
-                return Err(format!("{name}: unknown option"));
+/// The one-line reminder of the commands, for a missing or unknown command.
+pub const USAGE: &str =
+    "usage: evoswim <random|drag|swim|evolve|train|follow|mjcf|bench> [options]  (see README.md)";
+
+#[derive(Parser)]
+#[command(
+    name = "evoswim",
+    version,
+    about = "Evolved swimming creatures: one JSON object on stdout, progress on stderr \
+             (see README.md).",
+    subcommand_required = true
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+    /// Print no progress on stderr.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// A random valid creature within the paper's Table 1.
+    Random(RandomArgs),
+    /// The drag force and torque on one capsule (equations 2 to 9), in its local frame.
+    Drag(DragArgs),
+    /// Straight swimming, brain off: distance, fitness and speed.
+    Swim(SwimArgs),
+    /// Stage 1: evolves straight swimmers; the champion's genome to --out.
+    Evolve(EvolveArgs),
+    /// Stage 2: trains a creature's brain to follow a path; the creature to --out.
+    Train(TrainArgs),
+    /// How well a creature, with its brain, follows a path.
+    Follow(FollowArgs),
+    /// The developed body as a MuJoCo model.
+    Mjcf(MjcfArgs),
+    /// Times whole runs of one creature, each in a fresh world.
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+pub struct RandomArgs {
+    /// The seed: the same seed, the same creature.
+    #[arg(long, value_name = "N", value_parser = seed)]
+    pub seed: u64,
+    /// Where to write the genome.
+    #[arg(long, value_name = "FILE")]
+    pub out: String,
+}
+
+#[derive(Args)]
+pub struct DragArgs {
+    /// The capsule's radius (m).
+    #[arg(long, value_name = "R", value_parser = real(1e-6, 1e3))]
+    pub radius: f32,
+    /// The length of its cylinder (m).
+    #[arg(long, value_name = "L", value_parser = real(0.0, 1e3))]
+    pub length: f32,
+    /// Its velocity in its local frame (m/s).
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = vec3(-1e4, 1e4))]
+    pub velocity: [f32; 3],
+    /// Its angular velocity in its local frame (rad/s).
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = vec3(-1e4, 1e4))]
+    pub angular: [f32; 3],
+    /// The water's density (kg/m³).
+    #[arg(long, value_name = "RHO", default_value_t = sim_core::ranges::WATER_DENSITY,
+          value_parser = real(1e-6, 1e5))]
+    pub density: f32,
+    /// The hemisphere torque as the paper prints it, not the consistent form.
+    #[arg(long)]
+    pub printed: bool,
+}
+
+#[derive(Args)]
+pub struct SwimArgs {
+    /// The creature's genome.
+    #[arg(long, value_name = "FILE")]
+    pub creature: String,
+    /// Steps of --dt to swim.
+    #[arg(long, value_name = "N", default_value_t = 500, value_parser = whole(1, MAX_STEPS))]
+    pub steps: u32,
+    /// The step (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.05, value_parser = real(1e-4, 0.2))]
+    pub dt: f32,
+    /// A CSV of the centre of mass, its velocity and the fitness, a line a step.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<String>,
+    /// Every part's pose, a JSON line a step.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub poses: Option<String>,
+    /// The heading window of the fitness (s).
+    #[arg(long, value_name = "SECONDS",
+          value_parser = real(0.0, sim_core::fitness::MAX_HEADING_WINDOW))]
+    pub heading_window: Option<f32>,
+    /// The joint solver's iterations.
+    #[arg(long, value_name = "N", value_parser = whole(1, 64))]
+    pub solver_iterations: Option<u32>,
+    /// The engine that steps the body (rapier: the check of our own).
+    #[arg(long, value_name = "ENGINE", default_value = "featherstone", value_parser = engine())]
+    pub engine: EngineKind,
+    /// The hemisphere torque as the paper prints it.
+    #[arg(long)]
+    pub printed: bool,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+#[derive(Args)]
+pub struct EvolveArgs {
+    /// The seed (or a "seed" in the --settings file).
+    #[arg(long, value_name = "N", value_parser = seed)]
+    pub seed: Option<u64>,
+    /// Creatures a generation [default: 100].
+    #[arg(long, value_name = "N", value_parser = whole(2, 10_000))]
+    pub population: Option<u32>,
+    /// Generations [default: 100].
+    #[arg(long, value_name = "N", value_parser = whole(1, 100_000))]
+    pub generations: Option<u32>,
+    /// Steps of each evaluation [default: 500].
+    #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
+    pub steps: Option<u32>,
+    /// The step (s) [default: 0.05].
+    #[arg(long, value_name = "SECONDS", value_parser = real(1e-4, 0.2))]
+    pub dt: Option<f32>,
+    /// Threads evaluating (never changes a result) [default: the cores].
+    #[arg(long, value_name = "T", value_parser = whole(1, 256))]
+    pub threads: Option<u32>,
+    /// Where to write the champion's genome.
+    #[arg(long, value_name = "FILE")]
+    pub out: String,
+    /// The stage's settings as JSON (the page's settings panel exports it); the flags given override it.
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<String>,
+    /// A phase shift for every controller.
+    #[arg(long)]
+    pub phase_shift: bool,
+    /// No interim cull of hopeless candidates.
+    #[arg(long)]
+    pub no_cull: bool,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+#[derive(Args)]
+pub struct TrainArgs {
+    /// The creature whose brain is trained.
+    #[arg(long, value_name = "FILE")]
+    pub creature: String,
+    /// The path to follow.
+    #[arg(long, value_name = "FILE")]
+    pub path: String,
+    /// More training paths, comma-separated: each brain is scored on all of them.
+    #[arg(long, value_name = "FILE,...")]
+    pub also_paths: Option<String>,
+    /// The seed (or a "seed" in the --settings file).
+    #[arg(long, value_name = "N", value_parser = seed)]
+    pub seed: Option<u64>,
+    /// Brains a generation [default: 200].
+    #[arg(long, value_name = "N", value_parser = whole(2, 10_000))]
+    pub population: Option<u32>,
+    /// Generations [default: 100].
+    #[arg(long, value_name = "N", value_parser = whole(1, 100_000))]
+    pub generations: Option<u32>,
+    /// Steps of each evaluation [default: 1000].
+    #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
+    pub steps: Option<u32>,
+    /// Hidden neurons over inputs [default: 1].
+    #[arg(long, value_name = "F", value_parser = real(1.0, 2.0))]
+    pub hidden_factor: Option<f32>,
+    /// Threads evaluating (never changes a result) [default: the cores].
+    #[arg(long, value_name = "T", value_parser = whole(1, 256))]
+    pub threads: Option<u32>,
+    /// Where to write the trained creature.
+    #[arg(long, value_name = "FILE")]
+    pub out: String,
+    /// The stage's settings as JSON (k1, k2, k3, drag_form, the GA's rates...); the flags given override it.
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<String>,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+#[derive(Args)]
+pub struct FollowArgs {
+    /// The creature (with its brain, if it has one).
+    #[arg(long, value_name = "FILE")]
+    pub creature: String,
+    /// The path to follow.
+    #[arg(long, value_name = "FILE")]
+    pub path: String,
+    /// Steps to swim [default: enough for the whole path at the creature's straight speed].
+    #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
+    pub steps: Option<u32>,
+    /// A CSV of the centre of mass and the target, a line a step.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<String>,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+#[derive(Args)]
+pub struct MjcfArgs {
+    /// The creature's genome.
+    #[arg(long, value_name = "FILE")]
+    pub creature: String,
+    /// Where to write the XML (then a JSON summary on stdout); without it, the XML on stdout.
+    #[arg(long, value_name = "FILE.xml")]
+    pub out: Option<String>,
+    /// The step (s); MuJoCo's timestep is its physics step.
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.05, value_parser = real(1e-4, 0.2))]
+    pub dt: f32,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// The creature to time.
+    #[arg(
+        long,
+        value_name = "FILE",
+        default_value = "public/creatures/reference.json"
+    )]
+    pub creature: String,
+    /// Timed runs, after one warm-up run.
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = whole(1, 100_000))]
+    pub evals: u32,
+    /// Steps of each run.
+    #[arg(long, value_name = "N", default_value_t = 500, value_parser = whole(1, MAX_STEPS))]
+    pub steps: u32,
+    /// Threads running them.
+    #[arg(long, value_name = "T", default_value_t = 1, value_parser = whole(1, 256))]
+    pub threads: u32,
+    /// The engine that steps the body.
+    #[arg(long, value_name = "ENGINE", default_value = "featherstone", value_parser = engine())]
+    pub engine: EngineKind,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+/// The physics flags every simulating command takes, over the settings file's
+/// physics or the defaults.
+#[derive(Args)]
+pub struct PhysicsArgs {
+    /// The integrator [default: adaptive].
+    #[arg(long, value_name = "SCHEME", value_parser = integrator())]
+    pub physics: Option<Integrator>,
+    /// K equal physics steps under each step (50 is the reference).
+    #[arg(long, value_name = "K", value_parser = whole(1, 1000))]
+    pub substeps: Option<u32>,
+    /// The muscles' maximum stress (Pa).
+    #[arg(long, value_name = "PA", value_parser = real_in(sim_core::mass::MUSCLE_STRESS_RANGE))]
+    pub muscle_stress: Option<f32>,
+    /// The muscles' time constant (s).
+    #[arg(long, value_name = "SECONDS", value_parser = real_in(sim_core::mass::MUSCLE_TIME_RANGE))]
+    pub muscle_time: Option<f32>,
+}
+
+/// The command line, or clap's error (help and version among them).
+pub fn parse<I: IntoIterator<Item = std::ffi::OsString>>(raw: I) -> Result<Cli, clap::Error> {
+    let matches = command().try_get_matches_from(raw)?;
+    Cli::from_arg_matches(&matches)
+}
+
+/// The parser with the rules of every flag: a value may start with `-` (`--velocity
+/// -1,0,0`, `--seed -1` refused by its range rather than taken for a flag), and a
+/// switch given twice is still one switch.
+fn command() -> clap::Command {
+    fn rules(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_hyphen_values(true)
             } else {
-                return Err(format!("{name}: unexpected argument"));
+                let id = a.get_id().clone();
+                a.overrides_with(id)
             }
-            i += 1;
+        })
+        .mut_subcommands(rules)
+    }
+    rules(Cli::command())
+}
+
+/// One line for clap's error (after `error: `), naming the flag: how it was said
+/// before clap parsed the flags, so scripts that read the message keep working.
+pub fn one_line(e: &clap::Error) -> String {
+    let text = |kind| match e.get(kind) {
+        Some(ContextValue::String(s)) => s.clone(),
+        Some(ContextValue::Strings(v)) => v.first().cloned().unwrap_or_default(),
+        _ => String::new(),
+    };
+    // "--steps <N>" -> "--steps".
+    let flag = || {
+        let a = text(ContextKind::InvalidArg);
+        a.split(' ').next().unwrap_or_default().to_string()
+    };
+    match e.kind() {
+        ErrorKind::ValueValidation => {
+            let why = std::error::Error::source(e).map_or(String::new(), |s| s.to_string());
+            format!("{}: {why}", flag())
         }
-        Ok(Args { values, flags })
-    }
-
-    pub fn has(&self, flag: &str) -> bool {
-        self.flags.iter().any(|f| f == flag)
-    }
-
-    pub fn get(&self, name: &str) -> Option<&str> {
-        self.values.get(name).map(|s| s.as_str())
-    }
-
-    pub fn required(&self, name: &str) -> Result<&str, Fail> {
-        self.get(name).ok_or_else(|| format!("{name}: required"))
-    }
-
-    pub fn u64_or(&self, name: &str, default: u64) -> Result<u64, Fail> {
-        match self.get(name) {
-            None => Ok(default),
-            Some(v) => v
-                .parse::<u64>()
-                .map_err(|_| format!("{name}: {v:?} is not a whole number >= 0")),
+        ErrorKind::InvalidValue if text(ContextKind::InvalidValue).is_empty() => {
+            format!("{}: needs a value", flag())
+        }
+        ErrorKind::InvalidValue => {
+            let valid = match e.get(ContextKind::ValidValue) {
+                Some(ContextValue::Strings(v)) => v.clone(),
+                _ => Vec::new(),
+            };
+            format!(
+                "{} must be {}, not {:?}",
+                flag(),
+                one_of(&valid),
+                text(ContextKind::InvalidValue)
+            )
+        }
+        ErrorKind::UnknownArgument => {
+            let a = text(ContextKind::InvalidArg);
+            if a.starts_with('-') {
+                format!("{a}: unknown option")
+            } else {
+                format!("{a}: unexpected argument")
+            }
+        }
+        ErrorKind::TooManyValues => format!(
+            "{}: takes no value, not {:?}",
+            flag(),
+            text(ContextKind::InvalidValue)
+        ),
+        // No two flags conflict: this is one given twice.
+        ErrorKind::ArgumentConflict => format!("{}: given twice", flag()),
+        ErrorKind::MissingRequiredArgument => format!("{}: required", flag()),
+        ErrorKind::InvalidSubcommand => format!(
+            "{}: unknown command; {USAGE}",
+            text(ContextKind::InvalidSubcommand)
+        ),
+        ErrorKind::MissingSubcommand | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            USAGE.to_string()
+        }
+        _ => {
+            let all = e.render().to_string();
+            let first = all.lines().next().unwrap_or_default();
+            first.strip_prefix("error: ").unwrap_or(first).to_string()
         }
     }
+}
 
-    pub fn u32_in(&self, name: &str, default: u32, lo: u32, hi: u32) -> Result<u32, Fail> {
-        let v = self.u64_or(name, default as u64)?;
-        if v < lo as u64 || v > hi as u64 {
-            return Err(format!("{name}: {v} is out of range [{lo}, {hi}]"));
-        }
-        Ok(v as u32)
+/// "a", "a or b", "a, b or c".
+fn one_of(names: &[String]) -> String {
+    match names {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
     }
+}
 
-    pub fn f32_in(&self, name: &str, default: f32, lo: f32, hi: f32) -> Result<f32, Fail> {
-        match self.get(name) {
-            None => Ok(default),
-            Some(v) => parse_f32(name, v, lo, hi),
+/// A whole number in `[lo, hi]`.
+fn whole(lo: u32, hi: u32) -> impl Fn(&str) -> Result<u32, Fail> + Clone + Send + Sync + 'static {
+    move |v| {
+        let x = seed(v)?;
+        if x < lo as u64 || x > hi as u64 {
+            return Err(format!("{x} is out of range [{lo}, {hi}]"));
         }
+        Ok(x as u32)
     }
+}
 
-    pub fn vec3(&self, name: &str, default: [f32; 3], lo: f32, hi: f32) -> Result<[f32; 3], Fail> {
-        let Some(v) = self.get(name) else {
-            return Ok(default);
-        };
+/// A whole number >= 0, as `--seed` takes.
+fn seed(v: &str) -> Result<u64, Fail> {
+    v.parse::<u64>()
+        .map_err(|_| format!("{v:?} is not a whole number >= 0"))
+}
+
+/// A finite number in `[lo, hi]`.
+fn real(lo: f32, hi: f32) -> impl Fn(&str) -> Result<f32, Fail> + Clone + Send + Sync + 'static {
+    move |v| parse_f32(v, lo, hi)
+}
+
+fn real_in(
+    (lo, hi): (f32, f32),
+) -> impl Fn(&str) -> Result<f32, Fail> + Clone + Send + Sync + 'static {
+    real(lo, hi)
+}
+
+/// Three finite numbers `X,Y,Z`, each in `[lo, hi]`.
+fn vec3(
+    lo: f32,
+    hi: f32,
+) -> impl Fn(&str) -> Result<[f32; 3], Fail> + Clone + Send + Sync + 'static {
+    move |v| {
         let parts: Vec<&str> = v.split(',').collect();
         if parts.len() != 3 {
-            return Err(format!("{name}: {v:?} is not three numbers X,Y,Z"));
+            return Err(format!("{v:?} is not three numbers X,Y,Z"));
         }
         let mut out = [0.0; 3];
         for (k, p) in parts.iter().enumerate() {
-            out[k] = parse_f32(name, p.trim(), lo, hi)?;
+            out[k] = parse_f32(p.trim(), lo, hi)?;
         }
         Ok(out)
     }
 }
 
-pub fn parse_f32(name: &str, v: &str, lo: f32, hi: f32) -> Result<f32, Fail> {
-    let x: f32 = v
-        .parse()
-        .map_err(|_| format!("{name}: {v:?} is not a number"))?;
+fn parse_f32(v: &str, lo: f32, hi: f32) -> Result<f32, Fail> {
+    let x: f32 = v.parse().map_err(|_| format!("{v:?} is not a number"))?;
     if !x.is_finite() {
-        return Err(format!("{name}: {v} is not finite"));
+        return Err(format!("{v} is not finite"));
     }
     if x < lo || x > hi {
-        return Err(format!("{name}: {x} is out of range [{lo}, {hi}]"));
+        return Err(format!("{x} is out of range [{lo}, {hi}]"));
     }
     Ok(x)
+}
+
+/// `--physics adaptive|fixed|paper`.
+fn integrator() -> impl TypedValueParser<Value = Integrator> {
+    let all = [Integrator::Adaptive, Integrator::Fixed, Integrator::Paper];
+    PossibleValuesParser::new(all.map(Integrator::name))
+        .map(|name| Integrator::from_name(&name).expect("one of the names listed"))
+}
+
+/// `--engine featherstone|rapier` (see `sim_core::physics`).
+fn engine() -> impl TypedValueParser<Value = EngineKind> {
+    let all = [EngineKind::Featherstone, EngineKind::Rapier];
+    PossibleValuesParser::new(all.map(EngineKind::name))
+        .map(|name| EngineKind::from_name(&name).expect("one of the names listed"))
 }
 
 /// Reads a settings file (`evolve --settings`, `train --settings`): JSON of the
@@ -124,4 +449,83 @@ pub fn settings_file<T: serde::de::DeserializeOwned>(path: &str) -> Result<(T, V
         _ => Vec::new(),
     };
     Ok((settings, given))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_flags_are_declared_consistently() {
+        command().debug_assert();
+    }
+
+    fn error(args: &[&str]) -> String {
+        let raw = std::iter::once("evoswim")
+            .chain(args.iter().copied())
+            .map(Into::into);
+        match parse(raw) {
+            Ok(_) => panic!("{args:?} parsed"),
+            Err(e) => one_line(&e),
+        }
+    }
+
+    #[test]
+    fn clap_errors_become_one_line_naming_the_flag() {
+        let c = ["swim", "--creature", "c.json"];
+        let with = |more: &[&'static str]| [&c[..], more].concat();
+        for (args, line) in [
+            (
+                with(&["--steps", "0"]),
+                "--steps: 0 is out of range [1, 1000000]",
+            ),
+            (
+                with(&["--steps", "-5"]),
+                "--steps: \"-5\" is not a whole number >= 0",
+            ),
+            (with(&["--dt", "NaN"]), "--dt: NaN is not finite"),
+            (
+                with(&["--steps", "5", "--steps", "6"]),
+                "--steps: given twice",
+            ),
+            (with(&["--wat"]), "--wat: unknown option"),
+            (with(&["extra"]), "extra: unexpected argument"),
+            (
+                with(&["--physics", "exact"]),
+                "--physics must be adaptive, fixed or paper, not \"exact\"",
+            ),
+            (
+                with(&["--engine", "x"]),
+                "--engine must be featherstone or rapier, not \"x\"",
+            ),
+            (vec!["swim", "--creature"], "--creature: needs a value"),
+            (vec!["swim"], "--creature: required"),
+            (vec!["fly"], &format!("fly: unknown command; {USAGE}")),
+            (vec![], USAGE),
+        ] {
+            assert_eq!(error(&args), line, "{args:?}");
+        }
+    }
+
+    #[test]
+    fn values_may_start_with_a_hyphen_and_switches_repeat() {
+        let raw = [
+            "evoswim",
+            "drag",
+            "--radius",
+            "0.1",
+            "--length",
+            "1",
+            "--velocity",
+            "-1,0,2",
+        ];
+        let Command::Drag(d) = parse(raw.map(Into::into)).unwrap().command else {
+            panic!("not drag")
+        };
+        assert_eq!(d.velocity, [-1.0, 0.0, 2.0]);
+        let raw = [
+            "evoswim", "random", "--seed", "1", "--out", "x", "--quiet", "--quiet",
+        ];
+        assert!(parse(raw.map(Into::into)).unwrap().quiet);
+    }
 }

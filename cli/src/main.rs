@@ -7,20 +7,17 @@ mod files;
 mod generations;
 mod progress;
 
-use args::{Args, Fail};
+use args::{Command, Fail, PhysicsArgs};
 use files::read_text_file;
 use sim_core::drag::{DragCoefficients, DragForm};
 use sim_core::genotype::Genotype;
 use sim_core::physics::integrator::Integrator;
 use sim_core::random::random_genotype;
-use sim_core::swim::{swim_with, SwimSettings, MAX_STEPS};
+use sim_core::swim::{swim_with, SwimSettings};
 use sim_core::world::{PhysicsSettings, WorldSettings};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
-
-const USAGE: &str =
-    "usage: evoswim <random|drag|swim|evolve|train|follow|mjcf|bench> [options]  (see README.md)";
 
 enum Failure {
     /// Bad input: exit 2.
@@ -36,8 +33,19 @@ impl From<Fail> for Failure {
 }
 
 fn main() -> ExitCode {
-    let raw: Vec<String> = std::env::args().skip(1).collect();
-    match run(&raw) {
+    let cli = match args::parse(std::env::args_os()) {
+        Ok(cli) => cli,
+        Err(e) if e.exit_code() == 0 => {
+            // --help, help COMMAND, --version: on stdout.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("error: {}", args::one_line(&e));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli.command, cli.quiet) {
         Ok(json) => {
             let mut out = std::io::stdout().lock();
             let _ = writeln!(out, "{json}");
@@ -54,24 +62,16 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(raw: &[String]) -> Result<String, Failure> {
-    let Some((cmd, rest)) = raw.split_first() else {
-        return Err(Failure::Input(USAGE.into()));
-    };
-    match cmd.as_str() {
-        "random" => cmd_random(rest),
-        "drag" => cmd_drag(rest),
-        "swim" => cmd_swim(rest),
-        "bench" => cmd_bench(rest),
-        "evolve" => cmd_evolve(rest),
-        "train" => cmd_train(rest),
-        "follow" => cmd_follow(rest),
-        "mjcf" => cmd_mjcf(rest),
-        "-h" | "--help" | "help" => {
-            println!("{USAGE}");
-            std::process::exit(0)
-        }
-        other => Err(Failure::Input(format!("{other}: unknown command; {USAGE}"))),
+fn run(command: Command, quiet: bool) -> Result<String, Failure> {
+    match command {
+        Command::Random(a) => cmd_random(a),
+        Command::Drag(a) => cmd_drag(a),
+        Command::Swim(a) => cmd_swim(a),
+        Command::Bench(a) => cmd_bench(a),
+        Command::Evolve(a) => cmd_evolve(a, quiet),
+        Command::Train(a) => cmd_train(a, quiet),
+        Command::Follow(a) => cmd_follow(a),
+        Command::Mjcf(a) => cmd_mjcf(a),
     }
 }
 
@@ -97,13 +97,8 @@ fn to_json(v: serde_json::Value) -> String {
     serde_json::to_string_pretty(&v).expect("JSON values serialise")
 }
 
-fn cmd_random(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(raw, &["--seed", "--out"], &["--quiet"])?;
-    let seed = a.u64_or("--seed", 0)?;
-    if a.get("--seed").is_none() {
-        return Err(Failure::Input("--seed: required".into()));
-    }
-    let out = a.required("--out")?;
+fn cmd_random(a: args::RandomArgs) -> Result<String, Failure> {
+    let (seed, out) = (a.seed, a.out.as_str());
     let mut g = random_genotype(seed);
     g.provenance = Some(serde_json::json!({
         "made_by": format!("evoswim random --seed {seed}"),
@@ -120,24 +115,10 @@ fn cmd_random(raw: &[String]) -> Result<String, Failure> {
     })))
 }
 
-fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(
-        raw,
-        &[
-            "--radius",
-            "--length",
-            "--velocity",
-            "--angular",
-            "--density",
-        ],
-        &["--printed", "--quiet"],
-    )?;
-    let radius = args::parse_f32("--radius", a.required("--radius")?, 1e-6, 1e3)?;
-    let length = args::parse_f32("--length", a.required("--length")?, 0.0, 1e3)?;
-    let v = a.vec3("--velocity", [0.0; 3], -1e4, 1e4)?;
-    let w = a.vec3("--angular", [0.0; 3], -1e4, 1e4)?;
-    let density = a.f32_in("--density", sim_core::ranges::WATER_DENSITY, 1e-6, 1e5)?;
-    let form = if a.has("--printed") {
+fn cmd_drag(a: args::DragArgs) -> Result<String, Failure> {
+    let (radius, length, density) = (a.radius, a.length, a.density);
+    let (v, w) = (a.velocity, a.angular);
+    let form = if a.printed {
         DragForm::Printed
     } else {
         DragForm::Consistent
@@ -155,62 +136,40 @@ fn cmd_drag(raw: &[String]) -> Result<String, Failure> {
     })))
 }
 
-fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(
-        raw,
-        &with_physics(&[
-            "--creature",
-            "--steps",
-            "--dt",
-            "--trace",
-            "--poses",
-            "--solver-iterations",
-            "--engine",
-            "--heading-window",
-        ]),
-        &["--printed", "--quiet"],
-    )?;
-    let path = a.required("--creature")?;
-    let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
-    let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
-    let genotype = load_genome(path)?;
+fn cmd_swim(a: args::SwimArgs) -> Result<String, Failure> {
+    let (steps, dt) = (a.steps, a.dt);
+    let genotype = load_genome(&a.creature)?;
     let mut settings = SwimSettings::new(steps, dt).map_err(|e| Failure::Input(e.to_string()))?;
-    let form = if a.has("--printed") {
+    let form = if a.printed {
         DragForm::Printed
     } else {
         DragForm::Consistent
     };
     settings.world = WorldSettings {
         heading: settings.world.heading,
-        ..physics(&a, PhysicsSettings::default())?.world(dt, form)
+        ..physics(&a.physics, PhysicsSettings::default())?.world(dt, form)
     };
-    settings.world.heading.window = a.f32_in(
-        "--heading-window",
-        settings.world.heading.window,
-        0.0,
-        sim_core::fitness::MAX_HEADING_WINDOW,
-    )?;
-    settings.world.engine = engine(&a)?;
+    if let Some(window) = a.heading_window {
+        settings.world.heading.window = window;
+    }
+    settings.world.engine = a.engine;
     if settings.world.engine != sim_core::physics::EngineKind::Featherstone
         && settings.world.integrator != Integrator::Paper
     {
         // rapier steps only as the paper's integrator does.
         settings.world.integrator = Integrator::Paper;
     }
-    settings.world.solver_iterations = a.u32_in(
-        "--solver-iterations",
-        settings.world.solver_iterations as u32,
-        1,
-        64,
-    )? as usize;
+    if let Some(n) = a.solver_iterations {
+        settings.world.solver_iterations = n as usize;
+    }
 
-    let mut trace = a.get("--trace").map(|p| {
+    let mut trace = a.trace.map(|p| {
         (
-            p.to_string(),
+            p,
             String::from("step,time,com_x,com_y,com_z,vel_x,vel_y,vel_z,fitness\n"),
         )
     });
-    let mut poses = a.get("--poses").map(|p| (p.to_string(), String::new()));
+    let mut poses = a.poses.map(|p| (p, String::new()));
     let report = swim_with(&genotype, &settings, |s| {
         if let Some((_, buf)) = poses.as_mut() {
             if s.steps_done() == 1 {
@@ -257,25 +216,16 @@ fn cmd_swim(raw: &[String]) -> Result<String, Failure> {
 
 /// Times whole 500-step evaluations of one creature (default: the reference
 /// creature), each in a fresh world, after one warm-up evaluation.
-fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
+fn cmd_bench(a: args::BenchArgs) -> Result<String, Failure> {
     use rayon::prelude::*;
     use std::time::Instant;
-    let a = Args::parse(
-        raw,
-        &with_physics(&["--creature", "--evals", "--threads", "--steps", "--engine"]),
-        &["--quiet"],
-    )?;
-    let path = a
-        .get("--creature")
-        .unwrap_or("public/creatures/reference.json");
-    let evals = a.u32_in("--evals", 20, 1, 100_000)?;
-    let steps = a.u32_in("--steps", 500, 1, MAX_STEPS)?;
-    let threads = a.u32_in("--threads", 1, 1, 256)? as usize;
+    let path = a.creature.as_str();
+    let (evals, steps, threads) = (a.evals, a.steps, a.threads as usize);
     let genotype = load_genome(path)?;
     let mut settings = SwimSettings::new(steps, 0.05).map_err(|e| Failure::Input(e.to_string()))?;
-    let physics = physics(&a, PhysicsSettings::default())?;
+    let physics = physics(&a.physics, PhysicsSettings::default())?;
     settings.world = physics.world(0.05, DragForm::Consistent);
-    settings.world.engine = engine(&a)?;
+    settings.world.engine = a.engine;
     if settings.world.engine != sim_core::physics::EngineKind::Featherstone {
         settings.world.integrator = Integrator::Paper;
     }
@@ -313,32 +263,19 @@ fn cmd_bench(raw: &[String]) -> Result<String, Failure> {
     })))
 }
 
-/// The flags every simulating command takes for its physics, over `base` (the
-/// settings file's, or the defaults): `--physics adaptive|fixed|paper` and
-/// `--substeps K` (K equal physics steps a step; 50 is the reference).
-const PHYSICS_FLAGS: [&str; 4] = [
-    "--physics",
-    "--substeps",
-    "--muscle-stress",
-    "--muscle-time",
-];
-
-fn physics(a: &Args, base: PhysicsSettings) -> Result<PhysicsSettings, Failure> {
+/// The physics flags every simulating command takes, over `base` (the settings
+/// file's, or the defaults): `--physics adaptive|fixed|paper`, `--substeps K` (K
+/// equal physics steps a step; 50 is the reference) and the muscles'.
+fn physics(a: &PhysicsArgs, base: PhysicsSettings) -> Result<PhysicsSettings, Failure> {
     let mut p = base;
-    if let Some(name) = a.get("--physics") {
-        p.integrator = Integrator::from_name(name).ok_or_else(|| {
-            Failure::Input(format!(
-                "--physics must be adaptive, fixed or paper, not {name:?}"
-            ))
-        })?;
+    if let Some(integrator) = a.physics {
+        p.integrator = integrator;
     }
-    if a.get("--substeps").is_some() {
-        p = p.with_substeps(a.u32_in("--substeps", 1, 1, 1000)?);
+    if let Some(k) = a.substeps {
+        p = p.with_substeps(k);
     }
-    let (lo, hi) = sim_core::mass::MUSCLE_STRESS_RANGE;
-    p.muscle.stress = a.f32_in("--muscle-stress", p.muscle.stress, lo, hi)?;
-    let (lo, hi) = sim_core::mass::MUSCLE_TIME_RANGE;
-    p.muscle.time_constant = a.f32_in("--muscle-time", p.muscle.time_constant, lo, hi)?;
+    p.muscle.stress = a.muscle_stress.unwrap_or(p.muscle.stress);
+    p.muscle.time_constant = a.muscle_time.unwrap_or(p.muscle.time_constant);
     p.validate().map_err(|e| Failure::Input(e.to_string()))?;
     Ok(p)
 }
@@ -363,70 +300,34 @@ fn physics_flags(p: &PhysicsSettings) -> String {
     f
 }
 
-/// Valued flags of a command plus the physics flags.
-fn with_physics<'a>(flags: &[&'a str]) -> Vec<&'a str> {
-    let mut v = flags.to_vec();
-    v.extend(PHYSICS_FLAGS);
-    v
-}
-
-/// `--engine featherstone|rapier` (default featherstone; see `sim_core::physics`).
-fn engine(a: &Args) -> Result<sim_core::physics::EngineKind, Failure> {
-    let name = a.get("--engine").unwrap_or("featherstone");
-    sim_core::physics::EngineKind::from_name(name).ok_or_else(|| {
-        Failure::Input(format!(
-            "--engine must be featherstone or rapier, not {name:?}"
-        ))
-    })
-}
-
 /// Stage 1: evolves straight swimmers, evaluating each generation in parallel.
-fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
+fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
     use sim_core::ga::stage1::{EvolveSettings, Stage1};
-    let a = Args::parse(
-        raw,
-        &[
-            "--seed",
-            "--population",
-            "--generations",
-            "--steps",
-            "--threads",
-            "--out",
-            "--dt",
-            "--settings",
-            "--physics",
-            "--substeps",
-            "--muscle-stress",
-            "--muscle-time",
-        ],
-        &["--quiet", "--phase-shift", "--no-cull"],
-    )?;
     // `--settings FILE`: EvolveSettings JSON (the page's settings panel can export
     // it); the flags given override it.
-    let base: EvolveSettings = settings_with_seed(&a)?;
-    let out = a.required("--out")?.to_string();
+    let base: EvolveSettings = settings_with_seed(a.settings.as_deref(), a.seed)?;
+    let out = a.out;
     let settings = EvolveSettings {
-        seed: a.u64_or("--seed", base.seed)?,
-        population: u32_given(&a, "--population", 2, 10_000)?
-            .map_or(base.population, |n| n as usize),
-        generations: u32_given(&a, "--generations", 1, 100_000)?.unwrap_or(base.generations),
-        steps: u32_given(&a, "--steps", 1, MAX_STEPS)?.unwrap_or(base.steps),
-        dt: a.f32_in("--dt", base.dt, 1e-4, 0.2)?,
-        phase_shift: a.has("--phase-shift") || base.phase_shift,
-        interim_cull: !a.has("--no-cull") && base.interim_cull,
-        physics: physics(&a, base.physics)?,
+        seed: a.seed.unwrap_or(base.seed),
+        population: a.population.map_or(base.population, |n| n as usize),
+        generations: a.generations.unwrap_or(base.generations),
+        steps: a.steps.unwrap_or(base.steps),
+        dt: a.dt.unwrap_or(base.dt),
+        phase_shift: a.phase_shift || base.phase_shift,
+        interim_cull: !a.no_cull && base.interim_cull,
+        physics: physics(&a.physics, base.physics)?,
         ..base
     };
-    if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
+    if let (Some(f), Err(e)) = (&a.settings, settings.validate()) {
         return Err(Failure::Input(format!("{f}: {e}")));
     }
-    let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
+    let threads = a.threads.unwrap_or_else(default_threads) as usize;
     let pool = thread_pool(threads)?;
     let mut evolving = generations::Evolving {
         run: Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?,
         eval: settings.eval(),
     };
-    let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
+    let mut bar = progress::Progress::new(settings.generations, quiet);
     let start = std::time::Instant::now();
     generations::run_to_end(&mut evolving, &pool, &mut bar)?;
     let run = evolving.run;
@@ -436,7 +337,8 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
     let mut best = champion.genotype.clone();
     let made_by = format!(
         "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
-        a.get("--settings")
+        a.settings
+            .as_ref()
             .map(|f| format!(" --settings {f}"))
             .unwrap_or_default(),
         settings.seed,
@@ -489,26 +391,20 @@ fn cmd_evolve(raw: &[String]) -> Result<String, Failure> {
 
 /// `--settings FILE` (a stage's settings JSON) or the defaults; the seed must
 /// come from `--seed` or from the file.
-fn settings_with_seed<T: serde::de::DeserializeOwned + Default>(a: &Args) -> Result<T, Failure> {
-    let (base, given) = match a.get("--settings") {
+fn settings_with_seed<T: serde::de::DeserializeOwned + Default>(
+    file: Option<&str>,
+    seed: Option<u64>,
+) -> Result<T, Failure> {
+    let (base, given) = match file {
         Some(f) => args::settings_file::<T>(f)?,
         None => (T::default(), Vec::new()),
     };
-    if a.get("--seed").is_none() && !given.iter().any(|k| k == "seed") {
+    if seed.is_none() && !given.iter().any(|k| k == "seed") {
         return Err(Failure::Input(
             "--seed: required (or a \"seed\" in the --settings file)".into(),
         ));
     }
     Ok(base)
-}
-
-/// Flag `name` as a whole number in [lo, hi], if it is given. Not given, the
-/// settings file's value stands, which the settings' own `validate` checks.
-fn u32_given(a: &Args, name: &str, lo: u32, hi: u32) -> Result<Option<u32>, Failure> {
-    match a.get(name) {
-        Some(_) => Ok(Some(a.u32_in(name, lo, lo, hi)?)),
-        None => Ok(None),
-    }
 }
 
 /// The rayon pool evaluations run in; `threads` never changes a result.
@@ -524,55 +420,33 @@ fn default_threads() -> u32 {
 }
 
 /// Stage 2: trains a brain for a creature on one path.
-fn cmd_train(raw: &[String]) -> Result<String, Failure> {
+fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
     use sim_core::ga::stage2::{Stage2, TrainSettings};
-    let a = Args::parse(
-        raw,
-        &[
-            "--creature",
-            "--path",
-            "--also-paths",
-            "--seed",
-            "--population",
-            "--generations",
-            "--steps",
-            "--threads",
-            "--out",
-            "--hidden-factor",
-            "--settings",
-            "--physics",
-            "--substeps",
-            "--muscle-stress",
-            "--muscle-time",
-        ],
-        &["--quiet"],
-    )?;
-    let creature_file = a.required("--creature")?.to_string();
-    let path_file = a.required("--path")?.to_string();
+    let creature_file = a.creature.as_str();
+    let path_file = a.path.as_str();
     // `--settings FILE`: TrainSettings JSON (k1, k2, k3, drag_form, the GA's
     // rates...); the flags given override it.
-    let base: TrainSettings = settings_with_seed(&a)?;
-    let out = a.required("--out")?.to_string();
-    let creature = load_genome(&creature_file)?;
-    let path = load_path(&path_file)?;
+    let base: TrainSettings = settings_with_seed(a.settings.as_deref(), a.seed)?;
+    let out = a.out.as_str();
+    let creature = load_genome(creature_file)?;
+    let path = load_path(path_file)?;
     let settings = TrainSettings {
-        seed: a.u64_or("--seed", base.seed)?,
-        population: u32_given(&a, "--population", 2, 10_000)?
-            .map_or(base.population, |n| n as usize),
-        generations: u32_given(&a, "--generations", 1, 100_000)?.unwrap_or(base.generations),
-        steps: u32_given(&a, "--steps", 1, MAX_STEPS)?.unwrap_or(base.steps),
-        hidden_factor: a.f32_in("--hidden-factor", base.hidden_factor, 1.0, 2.0)?,
-        physics: physics(&a, base.physics)?,
+        seed: a.seed.unwrap_or(base.seed),
+        population: a.population.map_or(base.population, |n| n as usize),
+        generations: a.generations.unwrap_or(base.generations),
+        steps: a.steps.unwrap_or(base.steps),
+        hidden_factor: a.hidden_factor.unwrap_or(base.hidden_factor),
+        physics: physics(&a.physics, base.physics)?,
         ..base
     };
-    if let (Some(f), Err(e)) = (a.get("--settings"), settings.validate()) {
+    if let (Some(f), Err(e)) = (&a.settings, settings.validate()) {
         return Err(Failure::Input(format!("{f}: {e}")));
     }
-    let threads = a.u32_in("--threads", default_threads(), 1, 256)? as usize;
+    let threads = a.threads.unwrap_or_else(default_threads) as usize;
     let pool = thread_pool(threads)?;
     let start = std::time::Instant::now();
     // More training paths, comma-separated: each brain is scored on all of them.
-    let extra: Vec<sim_core::path::Path> = match a.get("--also-paths") {
+    let extra: Vec<sim_core::path::Path> = match &a.also_paths {
         Some(list) => list
             .split(',')
             .filter(|f| !f.is_empty())
@@ -583,7 +457,7 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
     let mut run = Stage2::new(settings.clone(), &creature, &path)
         .map_err(|e| Failure::Input(e.to_string()))?
         .with_extra_paths(&extra);
-    let mut bar = progress::Progress::new(settings.generations, a.has("--quiet"));
+    let mut bar = progress::Progress::new(settings.generations, quiet);
     generations::run_to_end(&mut run, &pool, &mut bar)?;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
@@ -595,21 +469,21 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
     provenance["stage2"] = serde_json::json!({
         "made_by": format!(
             "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}{}",
-            a.get("--also-paths").map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
-            a.get("--settings").map(|f| format!(" --settings {f}")).unwrap_or_default(),
+            a.also_paths.as_ref().map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
+            a.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
             settings.seed, settings.population, settings.generations, settings.steps,
             physics_flags(&settings.physics)
         ),
         "engine": sim_core::physics::EngineKind::default().name(),
         "path": path_file,
-        "also_paths": a.get("--also-paths"),
+        "also_paths": a.also_paths,
         "settings": settings,
         "fitness": champion.report.fitness,
         "generation": champion.generation,
         "placement": run.placement,
     });
     best.provenance = Some(provenance);
-    write_file(&out, &(best.to_json() + "\n"))?;
+    write_file(out, &(best.to_json() + "\n"))?;
     let survivors = run.history.last().map_or(0, |h| h.survivors);
     Ok(to_json(serde_json::json!({
         "out": out,
@@ -631,23 +505,12 @@ fn cmd_train(raw: &[String]) -> Result<String, Failure> {
 }
 
 /// How well a creature (with its brain, if it has one) follows a path.
-fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
+fn cmd_follow(a: args::FollowArgs) -> Result<String, Failure> {
     use sim_core::follow::{follow, report_json, report_settings};
-    let a = Args::parse(
-        raw,
-        &with_physics(&["--creature", "--path", "--steps", "--trace"]),
-        &["--quiet"],
-    )?;
-    let creature_file = a.required("--creature")?;
-    let path_file = a.required("--path")?;
-    let physics = physics(&a, PhysicsSettings::default())?;
-    let creature = load_genome(creature_file)?;
-    let path = load_path(path_file)?;
-    let steps = match a.get("--steps") {
-        Some(_) => Some(a.u32_in("--steps", 1000, 1, MAX_STEPS)?),
-        None => None,
-    };
-    let (settings, place) = report_settings(&creature, &path, steps, &physics)
+    let physics = physics(&a.physics, PhysicsSettings::default())?;
+    let creature = load_genome(&a.creature)?;
+    let path = load_path(&a.path)?;
+    let (settings, place) = report_settings(&creature, &path, a.steps, &physics)
         .map_err(|e| Failure::Input(e.to_string()))?;
     struct Trace(Option<String>);
     impl sim_core::follow::Observer for Trace {
@@ -669,7 +532,8 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
         }
     }
     let mut trace = Trace(
-        a.get("--trace")
+        a.trace
+            .as_ref()
             .map(|_| String::from("step,time,com_x,com_y,com_z,target_x,target_y,target_z\n")),
     );
     let report = follow(
@@ -680,7 +544,7 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
         &settings,
         &mut trace,
     );
-    if let (Some(p), Some(buf)) = (a.get("--trace"), trace.0) {
+    if let (Some(p), Some(buf)) = (&a.trace, trace.0) {
         write_file(p, &buf)?;
     }
     Ok(report_json(&report, &creature, &path, &place, &settings))
@@ -688,26 +552,21 @@ fn cmd_follow(raw: &[String]) -> Result<String, Failure> {
 
 /// The developed body as a MuJoCo model: to FILE with `--out` (then a JSON summary
 /// on stdout), or the XML itself on stdout.
-fn cmd_mjcf(raw: &[String]) -> Result<String, Failure> {
-    let a = Args::parse(
-        raw,
-        &with_physics(&["--creature", "--out", "--dt"]),
-        &["--quiet"],
-    )?;
-    let path = a.required("--creature")?;
-    let dt = a.f32_in("--dt", 0.05, 1e-4, 0.2)?;
+fn cmd_mjcf(a: args::MjcfArgs) -> Result<String, Failure> {
+    let path = a.creature.as_str();
+    let dt = a.dt;
     let genotype = load_genome(path)?;
     let ph = sim_core::development::develop(&genotype);
     // MuJoCo's timestep: the physics step. Adaptive steps vary; their typical size
     // is the reference's (`--substeps 50`) unless a count is given.
-    let physics = physics(&a, PhysicsSettings::default())?;
+    let physics = physics(&a.physics, PhysicsSettings::default())?;
     let substeps = match physics.integrator {
         Integrator::Adaptive => sim_core::world::REFERENCE_SUBSTEPS,
         _ => physics.substeps,
     };
     let timestep = dt / substeps as f32;
     let xml = sim_core::mjcf::to_mjcf(&ph, timestep, path);
-    match a.get("--out") {
+    match &a.out {
         Some(out) => {
             write_file(out, &xml)?;
             Ok(to_json(serde_json::json!({

@@ -322,9 +322,68 @@ fn bad_arguments_are_refused() {
             "--angular",
         ),
         (vec!["drag", "--radius", "0.1"], "--length"),
+        (
+            vec!["swim", "--creature", &g, "--steps", "5", "--steps", "6"],
+            "--steps: given twice",
+        ),
+        (vec!["swim", "--creature", &g, "extra"], "extra"),
+        (
+            vec!["random", "--seed", "1", "--out", "/tmp/x.json", "--quiet=1"],
+            "--quiet",
+        ),
+        (
+            vec![
+                "evolve",
+                "--seed",
+                "1",
+                "--out",
+                "/tmp/x.json",
+                "--threads",
+                "257",
+            ],
+            "--threads: 257 is out of range [1, 256]",
+        ),
     ] {
         assert_refused(&run(&args), needle);
     }
+    // An argument that is not UTF-8: refused in one line, not a panic.
+    use std::os::unix::ffi::OsStrExt;
+    let o = Command::new(bin())
+        .args(["swim", "--creature"])
+        .arg(std::ffi::OsStr::from_bytes(&[0xff]))
+        .output()
+        .unwrap();
+    assert_refused(&o, "UTF-8");
+}
+
+#[test]
+fn help_lists_the_commands_and_each_commands_flags() {
+    let top = run(&["--help"]);
+    assert_eq!(top.status.code(), Some(0));
+    assert!(top.stderr.is_empty());
+    let text = String::from_utf8(top.stdout).unwrap();
+    for c in [
+        "random", "drag", "swim", "evolve", "train", "follow", "mjcf", "bench",
+    ] {
+        assert!(
+            text.contains(&format!("\n  {c} ")),
+            "{c} missing from {text}"
+        );
+    }
+    let swim = run(&["swim", "--help"]);
+    assert_eq!(swim.status.code(), Some(0));
+    let text = String::from_utf8(swim.stdout).unwrap();
+    for flag in [
+        "--creature <FILE>",
+        "--steps <N>",
+        "[default: 500]",
+        "--substeps <K>",
+        "--poses <FILE.jsonl>",
+        "[possible values: adaptive, fixed, paper]",
+    ] {
+        assert!(text.contains(flag), "{flag} missing from {text}");
+    }
+    assert_eq!(run(&["help", "evolve"]).status.code(), Some(0));
 }
 
 #[test]
