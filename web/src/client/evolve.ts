@@ -312,7 +312,7 @@ export class EvolvePanel {
       : `A run saved in this browser at generation ${run.generation} of ${run.generations} (seed ${run.settings.seed}, population ${run.settings.population}).`;
     this.#ui.resume.hidden = run.done;
     this.#ui.saved.hidden = false;
-    if (run.champion !== null) this.#host.show.swimFirst(run.champion, this.#championNote(run.champion, run.best, run.done ? 'finished run' : 'saved run'), { kind: 'checked' });
+    if (run.champion !== null) this.#host.show.swimSaved(run.champion, this.#championNote(run.champion, run.best, run.done ? 'finished run' : 'saved run'), { kind: 'checked' });
     this.#render();
   }
 

@@ -51,6 +51,8 @@ export class ShowController {
   readonly #editor: PathEditor;
   readonly #host: ShowHost;
   #showing: Showing = { kind: 'starting' };
+  /** What is shown is the page's first creature (swimFirst), which a saved run may replace. */
+  #first = false;
   /** The genome the simulation last built (what Restart and the hooks see). */
   #loaded: string | null = null;
   readonly #listeners: ((s: Showing) => void)[] = [];
@@ -107,6 +109,16 @@ export class ShowController {
   /** The page's first creature: skipped once something else is shown or chosen. */
   swimFirst(genome: string, note: string, origin: Origin): void {
     if (this.#showing.kind !== 'starting') return;
+    this.swim(genome, note, origin);
+    this.#first = true;
+  }
+
+  /**
+   * A saved run's champion, found on load: it replaces the page's first creature
+   * (whichever of the two the page reads first), but nothing chosen since.
+   */
+  swimSaved(genome: string, note: string, origin: Origin): void {
+    if (this.#showing.kind !== 'starting' && !this.#first) return;
     this.swim(genome, note, origin);
   }
 
@@ -257,6 +269,7 @@ export class ShowController {
 
   #set(next: Showing): void {
     this.#showing = next;
+    this.#first = false;
     if (next.kind !== 'starting') this.#host.note(next.note);
     for (const l of this.#listeners) l(next);
   }
