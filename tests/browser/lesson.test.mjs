@@ -257,13 +257,34 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
     assert.equal(now.showing, 'swimming', 'the click took the scene');
     assert.match(now.status, /scene shows another creature|Evaluating|Watching/);
     assert.equal(now.showRun, true, 'the panel offers to show the run again');
+    // The scene stays paused: the run, no longer shown, goes on without waiting for it. The moment
+    // a later generation is reported (the run still under way), "Show the run's champion" is pressed
+    // in the same task, so the run cannot end between seeing the button and pressing it.
+    const held = (await hook('evolution')).generation;
+    const back = await page.evaluate(
+      (from) =>
+        new Promise((resolve) => {
+          const status = document.querySelector('[data-testid="evolve-status"]');
+          const box = document.getElementById('evolve-show-run-box');
+          const press = () => {
+            const e = window.__evoswim.evolution();
+            if (e.phase !== 'running' || e.generation <= from || box.hidden) return false;
+            document.querySelector('[data-testid="evolve-show-run"]').click();
+            resolve({ generation: e.generation, showing: window.__evoswim.showing().kind, gallery: window.__evoswim.gallery() });
+            return true;
+          };
+          if (press()) return;
+          const seen = new MutationObserver(() => press() && seen.disconnect());
+          seen.observe(status, { childList: true, characterData: true, subtree: true });
+        }),
+      held,
+    );
+    assert.ok(back.generation > held, 'the run went on while the gallery creature was shown');
+    assert.equal(back.gallery, 'swimmer-seed1', 'the gallery creature had the scene until then');
+    assert.equal(back.showing, 'run', 'the button shows the run again');
+    // Shown again with the scene paused, the run waits in watch mode for its champion to swim.
+    await waitFor('the shown run holds again', () => window.__evoswim.evolution().watching !== null && window.__evoswim.showing().kind === 'run');
     await page.getByTestId('pause').click();
-    await waitFor('the gallery creature swims', () => window.__evoswim.gallery() === 'swimmer-seed1' && window.__evoswim.steps() > 3);
-    await waitFor('the run goes on without waiting', () => window.__evoswim.evolution().generation >= 3 || window.__evoswim.evolution().phase === 'done');
-    if ((await hook('evolution')).phase === 'running') {
-      await page.getByTestId('evolve-show-run').click();
-      assert.equal((await hook('showing')).kind, 'run');
-    }
     await waitFor('the run ends', () => window.__evoswim.evolution().phase === 'done');
   });
 
