@@ -440,6 +440,36 @@ fn evolve_gives_the_same_best_genome_with_one_and_two_threads() {
 }
 
 #[test]
+fn progress_is_a_plain_line_a_generation_when_stderr_is_not_a_terminal() {
+    let out = tmp("progress.json");
+    let o = run(&[
+        "evolve",
+        "--seed",
+        "2",
+        "--population",
+        "4",
+        "--generations",
+        "3",
+        "--steps",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8(o.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 3, "{err}");
+    for (k, line) in lines.iter().enumerate() {
+        let start = format!("generation {}/3 best ", k + 1);
+        assert!(line.starts_with(&start) && line.ends_with(" s"), "{line}");
+        assert!(!line.contains('\r'), "no bar drawn: {line:?}");
+    }
+    // The result is still the one JSON object on stdout.
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["history"].as_array().unwrap().len(), 3);
+}
+
+#[test]
 fn evolve_refuses_bad_settings() {
     assert_refused(&run(&["evolve", "--out", "/tmp/x.json"]), "--seed");
     assert_refused(&run(&["evolve", "--seed", "1"]), "--out");
