@@ -100,11 +100,11 @@ pub struct SwimArgs {
     /// Every part's pose, a JSON line a step.
     #[arg(long, value_name = "FILE.jsonl")]
     pub poses: Option<String>,
-    /// The heading window of the fitness (s).
+    /// Equation 10's heading: the displacement over this long (s); 0 the last step's velocity.
     #[arg(long, value_name = "SECONDS",
           value_parser = real(0.0, sim_core::fitness::MAX_HEADING_WINDOW))]
     pub heading_window: Option<f32>,
-    /// The joint solver's iterations.
+    /// rapier's solver iterations (--engine rapier only) [default: 1].
     #[arg(long, value_name = "N", value_parser = whole(1, 64))]
     pub solver_iterations: Option<u32>,
     /// The engine that steps the body (rapier: the check of our own).
@@ -143,10 +143,10 @@ pub struct EvolveArgs {
     /// The stage's settings as JSON (the page's settings panel exports it); the flags given override it.
     #[arg(long, value_name = "FILE")]
     pub settings: Option<String>,
-    /// A phase shift for every controller.
+    /// Evolve a phase shift per controller (the paper's future work).
     #[arg(long)]
     pub phase_shift: bool,
-    /// No interim cull of hopeless candidates.
+    /// Do not stop hopeless runs at a quarter of the evaluation.
     #[arg(long)]
     pub no_cull: bool,
     #[command(flatten)]
@@ -176,7 +176,7 @@ pub struct TrainArgs {
     /// Steps of each evaluation [default: 1000].
     #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
     pub steps: Option<u32>,
-    /// Hidden neurons over inputs [default: 1].
+    /// Hidden nodes as a multiple of the inputs [default: 1].
     #[arg(long, value_name = "F", value_parser = real(1.0, 2.0))]
     pub hidden_factor: Option<f32>,
     /// Threads evaluating (never changes a result) [default: the cores].
