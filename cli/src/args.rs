@@ -39,8 +39,20 @@ pub enum Command {
     /// Straight swimming, brain off: distance, fitness and speed.
     Swim(SwimArgs),
     /// Stage 1: evolves straight swimmers; the champion's genome to --out.
+    #[command(
+        mut_arg("population", |a| a.help("Creatures a generation [default: 100]")),
+        mut_arg("steps", |a| a.help("Steps of each evaluation [default: 500]")),
+        mut_arg("out", |a| a.help("Where to write the champion's genome")),
+        mut_arg("settings", |a| a.help("The stage's settings as JSON (the page's settings panel exports it); the flags given override it"))
+    )]
     Evolve(EvolveArgs),
     /// Stage 2: trains a creature's brain to follow a path; the creature to --out.
+    #[command(
+        mut_arg("population", |a| a.help("Brains a generation [default: 200]")),
+        mut_arg("steps", |a| a.help("Steps of each evaluation [default: 1000]")),
+        mut_arg("out", |a| a.help("Where to write the trained creature")),
+        mut_arg("settings", |a| a.help("The stage's settings as JSON (k1, k2, k3, drag_form, the GA's rates...); the flags given override it"))
+    )]
     Train(TrainArgs),
     /// How well a creature, with its brain, follows a path.
     Follow(FollowArgs),
@@ -117,32 +129,41 @@ pub struct SwimArgs {
     pub physics: PhysicsArgs,
 }
 
+/// The flags both stages' runs take: the GA's seed and size, the settings file
+/// under them, the threads and the file the result goes to. Each stage words
+/// the help of its own (`Command`'s `mut_arg`s).
 #[derive(Args)]
-pub struct EvolveArgs {
+pub struct RunArgs {
     /// The seed (or a "seed" in the --settings file).
     #[arg(long, value_name = "N", value_parser = seed)]
     pub seed: Option<u64>,
-    /// Creatures a generation [default: 100].
+    /// Individuals a generation.
     #[arg(long, value_name = "N", value_parser = whole(2, 10_000))]
     pub population: Option<u32>,
     /// Generations [default: 100].
     #[arg(long, value_name = "N", value_parser = whole(1, 100_000))]
     pub generations: Option<u32>,
-    /// Steps of each evaluation [default: 500].
+    /// Steps of each evaluation.
     #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
     pub steps: Option<u32>,
-    /// The step (s) [default: 0.05].
-    #[arg(long, value_name = "SECONDS", value_parser = real(1e-4, 0.2))]
-    pub dt: Option<f32>,
     /// Threads evaluating (never changes a result) [default: the cores].
     #[arg(long, value_name = "T", value_parser = whole(1, 256))]
     pub threads: Option<u32>,
-    /// Where to write the champion's genome.
+    /// Where to write the result.
     #[arg(long, value_name = "FILE")]
     pub out: String,
-    /// The stage's settings as JSON (the page's settings panel exports it); the flags given override it.
+    /// The stage's settings as JSON; the flags given override it.
     #[arg(long, value_name = "FILE")]
     pub settings: Option<String>,
+}
+
+#[derive(Args)]
+pub struct EvolveArgs {
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// The step (s) [default: 0.05].
+    #[arg(long, value_name = "SECONDS", value_parser = real(1e-4, 0.2))]
+    pub dt: Option<f32>,
     /// Evolve a phase shift per controller (the paper's future work).
     #[arg(long)]
     pub phase_shift: bool,
@@ -164,30 +185,11 @@ pub struct TrainArgs {
     /// More training paths, comma-separated: each brain is scored on all of them.
     #[arg(long, value_name = "FILE,...")]
     pub also_paths: Option<String>,
-    /// The seed (or a "seed" in the --settings file).
-    #[arg(long, value_name = "N", value_parser = seed)]
-    pub seed: Option<u64>,
-    /// Brains a generation [default: 200].
-    #[arg(long, value_name = "N", value_parser = whole(2, 10_000))]
-    pub population: Option<u32>,
-    /// Generations [default: 100].
-    #[arg(long, value_name = "N", value_parser = whole(1, 100_000))]
-    pub generations: Option<u32>,
-    /// Steps of each evaluation [default: 1000].
-    #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]
-    pub steps: Option<u32>,
+    #[command(flatten)]
+    pub run: RunArgs,
     /// Hidden nodes as a multiple of the inputs [default: 1].
     #[arg(long, value_name = "F", value_parser = real(1.0, 2.0))]
     pub hidden_factor: Option<f32>,
-    /// Threads evaluating (never changes a result) [default: the cores].
-    #[arg(long, value_name = "T", value_parser = whole(1, 256))]
-    pub threads: Option<u32>,
-    /// Where to write the trained creature.
-    #[arg(long, value_name = "FILE")]
-    pub out: String,
-    /// The stage's settings as JSON (k1, k2, k3, drag_form, the GA's rates...); the flags given override it.
-    #[arg(long, value_name = "FILE")]
-    pub settings: Option<String>,
     #[command(flatten)]
     pub physics: PhysicsArgs,
 }

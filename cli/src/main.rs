@@ -303,41 +303,24 @@ fn physics_flags(p: &PhysicsSettings) -> String {
 /// Stage 1: evolves straight swimmers, evaluating each generation in parallel.
 fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
     use sim_core::ga::stage1::{EvolveSettings, Stage1};
-    // `--settings FILE`: EvolveSettings JSON (the page's settings panel can export
-    // it); the flags given override it.
-    let base: EvolveSettings = settings_with_seed(a.settings.as_deref(), a.seed)?;
-    let out = a.out;
-    let settings = EvolveSettings {
-        seed: a.seed.unwrap_or(base.seed),
-        population: a.population.map_or(base.population, |n| n as usize),
-        generations: a.generations.unwrap_or(base.generations),
-        steps: a.steps.unwrap_or(base.steps),
-        dt: a.dt.unwrap_or(base.dt),
-        phase_shift: a.phase_shift || base.phase_shift,
-        interim_cull: !a.no_cull && base.interim_cull,
-        physics: physics(&a.physics, base.physics)?,
-        ..base
-    };
-    if let (Some(f), Err(e)) = (&a.settings, settings.validate()) {
-        return Err(Failure::Input(format!("{f}: {e}")));
-    }
-    let threads = a.threads.unwrap_or_else(default_threads) as usize;
-    let pool = thread_pool(threads)?;
-    let mut evolving = generations::Evolving {
-        run: Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?,
-        eval: settings.eval(),
-    };
+    let r = &a.run;
+    let (settings, threads, pool) = stage_settings(r, &a.physics, |s: &mut EvolveSettings| {
+        s.dt = a.dt.unwrap_or(s.dt);
+        s.phase_shift |= a.phase_shift;
+        s.interim_cull &= !a.no_cull;
+    })?;
+    let out = r.out.as_str();
+    let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
     let mut bar = progress::Progress::new(settings.generations, quiet);
     let start = std::time::Instant::now();
-    generations::run_to_end(&mut evolving, &pool, &mut bar)?;
-    let run = evolving.run;
+    generations::run_to_end(&mut run, &pool, &mut bar)?;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
     let ph = sim_core::development::develop(&champion.genotype);
     let mut best = champion.genotype.clone();
     let made_by = format!(
         "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
-        a.settings
+        r.settings
             .as_ref()
             .map(|f| format!(" --settings {f}"))
             .unwrap_or_default(),
@@ -366,7 +349,7 @@ fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
         "distance": champion.evaluation.distance,
         "generation": champion.generation,
     }));
-    write_file(&out, &(best.to_json() + "\n"))?;
+    write_file(out, &(best.to_json() + "\n"))?;
     let time = champion.evaluation.steps as f64 * settings.dt as f64;
     Ok(to_json(serde_json::json!({
         "out": out,
@@ -407,6 +390,94 @@ fn settings_with_seed<T: serde::de::DeserializeOwned + Default>(
     Ok(base)
 }
 
+/// The fields of a stage's settings that the flags both stages take set.
+trait StageSettings: serde::de::DeserializeOwned + Default {
+    /// (seed, population, generations, steps, physics).
+    fn shared(
+        &mut self,
+    ) -> (
+        &mut u64,
+        &mut usize,
+        &mut u32,
+        &mut u32,
+        &mut PhysicsSettings,
+    );
+    fn validate(&self) -> Result<(), sim_core::error::InputError>;
+}
+
+impl StageSettings for sim_core::ga::stage1::EvolveSettings {
+    fn shared(
+        &mut self,
+    ) -> (
+        &mut u64,
+        &mut usize,
+        &mut u32,
+        &mut u32,
+        &mut PhysicsSettings,
+    ) {
+        let s = self;
+        (
+            &mut s.seed,
+            &mut s.population,
+            &mut s.generations,
+            &mut s.steps,
+            &mut s.physics,
+        )
+    }
+    fn validate(&self) -> Result<(), sim_core::error::InputError> {
+        sim_core::ga::stage1::EvolveSettings::validate(self)
+    }
+}
+
+impl StageSettings for sim_core::ga::stage2::TrainSettings {
+    fn shared(
+        &mut self,
+    ) -> (
+        &mut u64,
+        &mut usize,
+        &mut u32,
+        &mut u32,
+        &mut PhysicsSettings,
+    ) {
+        let s = self;
+        (
+            &mut s.seed,
+            &mut s.population,
+            &mut s.generations,
+            &mut s.steps,
+            &mut s.physics,
+        )
+    }
+    fn validate(&self) -> Result<(), sim_core::error::InputError> {
+        sim_core::ga::stage2::TrainSettings::validate(self)
+    }
+}
+
+/// A stage's settings: the `--settings` file (or the defaults) with the flags
+/// given over it (`more` sets the stage's own), checked against the file; and
+/// the threads and the pool to run in.
+fn stage_settings<T: StageSettings>(
+    r: &args::RunArgs,
+    physics_args: &args::PhysicsArgs,
+    more: impl FnOnce(&mut T),
+) -> Result<(T, usize, rayon::ThreadPool), Failure> {
+    let mut s: T = settings_with_seed(r.settings.as_deref(), r.seed)?;
+    {
+        let (seed, population, generations, steps, p) = s.shared();
+        *seed = r.seed.unwrap_or(*seed);
+        *population = r.population.map_or(*population, |n| n as usize);
+        *generations = r.generations.unwrap_or(*generations);
+        *steps = r.steps.unwrap_or(*steps);
+        *p = physics(physics_args, *p)?;
+    }
+    more(&mut s);
+    if let (Some(f), Err(e)) = (&r.settings, s.validate()) {
+        return Err(Failure::Input(format!("{f}: {e}")));
+    }
+    let threads = r.threads.unwrap_or_else(default_threads) as usize;
+    Ok((s, threads, thread_pool(threads)?))
+}
+
 /// The rayon pool evaluations run in; `threads` never changes a result.
 fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
     rayon::ThreadPoolBuilder::new()
@@ -424,26 +495,13 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
     use sim_core::ga::stage2::{Stage2, TrainSettings};
     let creature_file = a.creature.as_str();
     let path_file = a.path.as_str();
-    // `--settings FILE`: TrainSettings JSON (k1, k2, k3, drag_form, the GA's
-    // rates...); the flags given override it.
-    let base: TrainSettings = settings_with_seed(a.settings.as_deref(), a.seed)?;
-    let out = a.out.as_str();
+    let r = &a.run;
+    let (settings, threads, pool) = stage_settings(r, &a.physics, |s: &mut TrainSettings| {
+        s.hidden_factor = a.hidden_factor.unwrap_or(s.hidden_factor);
+    })?;
+    let out = r.out.as_str();
     let creature = load_genome(creature_file)?;
     let path = load_path(path_file)?;
-    let settings = TrainSettings {
-        seed: a.seed.unwrap_or(base.seed),
-        population: a.population.map_or(base.population, |n| n as usize),
-        generations: a.generations.unwrap_or(base.generations),
-        steps: a.steps.unwrap_or(base.steps),
-        hidden_factor: a.hidden_factor.unwrap_or(base.hidden_factor),
-        physics: physics(&a.physics, base.physics)?,
-        ..base
-    };
-    if let (Some(f), Err(e)) = (&a.settings, settings.validate()) {
-        return Err(Failure::Input(format!("{f}: {e}")));
-    }
-    let threads = a.threads.unwrap_or_else(default_threads) as usize;
-    let pool = thread_pool(threads)?;
     let start = std::time::Instant::now();
     // More training paths, comma-separated: each brain is scored on all of them.
     let extra: Vec<sim_core::path::Path> = match &a.also_paths {
@@ -470,7 +528,7 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
         "made_by": format!(
             "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}{}",
             a.also_paths.as_ref().map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
-            a.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
+            r.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
             settings.seed, settings.population, settings.generations, settings.steps,
             physics_flags(&settings.physics)
         ),

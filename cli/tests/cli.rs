@@ -384,6 +384,33 @@ fn help_lists_the_commands_and_each_commands_flags() {
         assert!(text.contains(flag), "{flag} missing from {text}");
     }
     assert_eq!(run(&["help", "evolve"]).status.code(), Some(0));
+    // The two stages share their run's flags, each worded with its own defaults.
+    for (stage, lines) in [
+        (
+            "evolve",
+            [
+                "Creatures a generation [default: 100]",
+                "Steps of each evaluation [default: 500]",
+                "Where to write the champion's genome",
+            ],
+        ),
+        (
+            "train",
+            [
+                "Brains a generation [default: 200]",
+                "Steps of each evaluation [default: 1000]",
+                "Where to write the trained creature",
+            ],
+        ),
+    ] {
+        let text = String::from_utf8(run(&[stage, "--help"]).stdout).unwrap();
+        for line in lines {
+            assert!(
+                text.contains(line),
+                "{line} missing from {stage} --help: {text}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -148,7 +148,8 @@ impl Swimmer {
     }
 }
 
-use sim_core::ga::evaluation::{evaluate, EvalSettings, Scored};
+use sim_core::ga::evaluation::{evaluate, EvalSettings};
+use sim_core::ga::strategy::Strategy;
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
 
 /// One stage-1 evaluation, for a pool worker: the genome JSON in, the evaluation
@@ -203,11 +204,6 @@ impl Evolution {
         Stage1::from_json(state_json).map(Evolution).map_err(err)
     }
 
-    /// The whole state, to save after every generation.
-    pub fn state_json(&self) -> String {
-        self.0.to_json()
-    }
-
     /// `[{"index": i, "genome": "<genome JSON>"}]`: what is left to evaluate in this generation.
     pub fn ask_json(&self) -> String {
         let asked: Vec<serde_json::Value> = self
@@ -224,34 +220,8 @@ impl Evolution {
         self.0.cull_threshold()
     }
 
-    /// `[{"index": i, "evaluation": {...}}]`. Returns true when a generation ended.
-    pub fn tell_json(&mut self, results_json: &str) -> Result<bool, JsError> {
-        let told: Vec<Scored> = sim_core::error::parse_json(results_json).map_err(err)?;
-        self.0
-            .tell(told.into_iter().map(|t| (t.index, t.evaluation)).collect())
-            .map_err(err)
-    }
-
-    /// The generation being evaluated (0-based).
-    pub fn generation(&self) -> u32 {
-        self.0.generation
-    }
-
-    pub fn generations(&self) -> u32 {
-        self.0.settings.generations
-    }
-
     pub fn population(&self) -> u32 {
         self.0.settings.population as u32
-    }
-
-    pub fn is_done(&self) -> bool {
-        self.0.is_done()
-    }
-
-    /// `[{generation, best, mean, complete, culled, blew_up, evaluated}]`.
-    pub fn history_json(&self) -> String {
-        serde_json::to_string(&self.0.history).expect("serialises")
     }
 
     /// The settings in force, as JSON.
@@ -331,10 +301,6 @@ impl Training {
         Stage2::from_json(state_json).map(Training).map_err(err)
     }
 
-    pub fn state_json(&self) -> String {
-        self.0.to_json()
-    }
-
     /// The indices still to evaluate in this generation, as a JSON array.
     pub fn ask_json(&self) -> String {
         let idx: Vec<usize> = self.0.ask().into_iter().map(|(i, _)| i).collect();
@@ -359,37 +325,61 @@ impl Training {
         serde_json::to_string(&self.0.context()).expect("serialises")
     }
 
-    /// `[{"index": i, "report": {...}}]`; true when a generation ended.
-    pub fn tell_json(&mut self, results_json: &str) -> Result<bool, JsError> {
-        let told: Vec<sim_core::follow::ScoredReport> =
-            sim_core::error::parse_json(results_json).map_err(err)?;
-        self.0
-            .tell(told.into_iter().map(|t| (t.index, t.report)).collect())
-            .map_err(err)
-    }
-
-    pub fn generation(&self) -> u32 {
-        self.0.generation
-    }
-
-    pub fn generations(&self) -> u32 {
-        self.0.settings.generations
-    }
-
-    pub fn is_done(&self) -> bool {
-        self.0.is_done()
-    }
-
-    /// `[{generation, best, mean, survivors, heading_failures, blew_up, checktime}]`.
-    pub fn history_json(&self) -> String {
-        serde_json::to_string(&self.0.history).expect("serialises")
-    }
-
     /// The creature with the best brain so far, as genome JSON, or undefined.
     pub fn champion_genome_json(&self) -> Option<String> {
         self.0.champion_genotype().map(|g| g.to_json())
     }
 }
+
+/// What both stages' runs give the coordinator worker, written once over
+/// `sim_core::ga::strategy::Strategy`: a second `#[wasm_bindgen] impl` of each
+/// run type, so that the two have the same JavaScript names.
+macro_rules! run_methods {
+    ($run:ident, $told:literal, $history:literal) => {
+        #[wasm_bindgen]
+        impl $run {
+            /// The whole state, to save after every generation.
+            pub fn state_json(&self) -> String {
+                Strategy::state_json(&self.0)
+            }
+
+            #[doc = $told]
+            /// Returns true when a generation ended.
+            pub fn tell_json(&mut self, results_json: &str) -> Result<bool, JsError> {
+                Strategy::tell_json(&mut self.0, results_json).map_err(err)
+            }
+
+            /// The generation being evaluated (0-based).
+            pub fn generation(&self) -> u32 {
+                Strategy::generation(&self.0)
+            }
+
+            pub fn generations(&self) -> u32 {
+                Strategy::generations(&self.0)
+            }
+
+            pub fn is_done(&self) -> bool {
+                Strategy::is_done(&self.0)
+            }
+
+            #[doc = $history]
+            pub fn history_json(&self) -> String {
+                Strategy::history_json(&self.0)
+            }
+        }
+    };
+}
+
+run_methods!(
+    Evolution,
+    "`[{\"index\": i, \"evaluation\": {...}}]`.",
+    "`[{generation, best, mean, complete, culled, blew_up, evaluated}]`."
+);
+run_methods!(
+    Training,
+    "`[{\"index\": i, \"report\": {...}}]`.",
+    "`[{generation, best, mean, survivors, heading_failures, blew_up, checktime}]`."
+);
 
 /// One stage-2 evaluation for a pool worker: `context_json` from
 /// `Training.context_json()`, and the weights. Returns the report JSON.

@@ -1,8 +1,9 @@
-//! The genetic algorithm of stage 1 (paper sections 6 and 8), ask/tell.
+//! The genetic algorithms of both stages (paper sections 6 to 8), ask/tell.
 //!
-//! [`stage1::Stage1`] proposes a population (`ask`), evaluation happens elsewhere
-//! (a rayon pool in the `evoswim` command line, Web Workers in the browser) through
-//! [`evaluation::evaluate`], and fitness comes back (`tell`). The genome is
+//! Each stage is a [`strategy::Strategy`]: [`stage1::Stage1`] (bodies and
+//! controllers) and [`stage2::Stage2`] (brains) propose a population (`ask`),
+//! evaluation happens elsewhere (a rayon pool in the `evoswim` command line, Web
+//! Workers in the browser), and fitness comes back (`tell`). The genome is
 //! `crate::genotype`; each operator lives in its own module and takes the RNG it
 //! uses; every child's RNG is seeded from (run seed, generation, index), so the
 //! number of threads or workers never changes a result.
@@ -14,6 +15,7 @@ pub mod mutation;
 pub mod selection;
 pub mod stage1;
 pub mod stage2;
+pub mod strategy;
 pub mod vector;
 
 use crate::error::InputError;

@@ -1,0 +1,145 @@
+//! The ask/tell shape both stages share, as evojax's `Strategy`: a run proposes
+//! its generation's candidates (`ask`), something else evaluates them (a rayon
+//! pool in the command line, a pool of Web Workers in the page), and the
+//! outcomes come back by index, in any order and in any batches (`tell`).
+//!
+//! Stage 1 ([`Stage1`]) proposes genotypes and takes back [`Evaluation`]s
+//! (equation 10); stage 2 ([`Stage2`]) proposes brains' weight vectors and takes
+//! back [`FollowReport`]s (equation 11). Whatever drives a run, whichever stage,
+//! is written once against this trait.
+
+use crate::error::InputError;
+use crate::follow::{FollowReport, ScoredReport};
+use crate::ga::evaluation::{evaluate, Evaluation, Scored};
+use crate::ga::stage1::Stage1;
+use crate::ga::stage2::Stage2;
+use crate::genotype::Genotype;
+
+/// One finished generation's figures, the same for both stages.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// The generation (0-based).
+    pub generation: u32,
+    /// Its best fitness (stage 1: the highest; stage 2: the lowest).
+    pub best: f64,
+    /// Its mean fitness.
+    pub mean: f64,
+}
+
+/// A stage's genetic algorithm, ask/tell.
+pub trait Strategy {
+    /// What is evaluated: a genotype (stage 1) or a brain's weights (stage 2).
+    type Candidate: ?Sized;
+    /// What an evaluation gives back.
+    type Outcome;
+
+    /// The generation being evaluated (0-based); `generations()` when done.
+    fn generation(&self) -> u32;
+    /// The generations the run has in all.
+    fn generations(&self) -> u32;
+    fn is_done(&self) -> bool {
+        self.generation() >= self.generations()
+    }
+    /// This generation's candidates still to evaluate, by index.
+    fn ask(&self) -> Vec<(usize, &Self::Candidate)>;
+    /// One candidate's outcome under this generation's settings; pure, so any
+    /// thread or worker may run it.
+    fn evaluate(&self, candidate: &Self::Candidate) -> Self::Outcome;
+    /// Takes back outcomes by index; true when a generation ended. Refuses, in
+    /// one line naming the individual, an index or an outcome the run cannot have.
+    fn tell(&mut self, outcomes: Vec<(usize, Self::Outcome)>) -> Result<bool, InputError>;
+    /// As `tell`, from the JSON a worker sends: `[{"index": i, <outcome>}]`.
+    fn tell_json(&mut self, text: &str) -> Result<bool, InputError>;
+    /// The last generation finished.
+    fn last(&self) -> Option<Summary>;
+    /// Every finished generation's figures, as JSON.
+    fn history_json(&self) -> String;
+    /// The whole state, as JSON, to save and resume from.
+    fn state_json(&self) -> String;
+}
+
+impl Strategy for Stage1 {
+    type Candidate = Genotype;
+    type Outcome = Evaluation;
+
+    fn generation(&self) -> u32 {
+        self.generation
+    }
+    fn generations(&self) -> u32 {
+        self.settings.generations
+    }
+    fn ask(&self) -> Vec<(usize, &Genotype)> {
+        Stage1::ask(self)
+    }
+    /// Equation 10's run, with this generation's interim cull.
+    fn evaluate(&self, genotype: &Genotype) -> Evaluation {
+        evaluate(genotype, &self.settings.eval(), self.cull_threshold())
+    }
+    fn tell(&mut self, outcomes: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
+        Stage1::tell(self, outcomes)
+    }
+    /// `[{"index": i, "evaluation": {...}}]`.
+    fn tell_json(&mut self, text: &str) -> Result<bool, InputError> {
+        let told: Vec<Scored> = crate::error::parse_json(text)?;
+        Stage1::tell(
+            self,
+            told.into_iter().map(|t| (t.index, t.evaluation)).collect(),
+        )
+    }
+    fn last(&self) -> Option<Summary> {
+        self.history.last().map(|h| Summary {
+            generation: h.generation,
+            best: h.best,
+            mean: h.mean,
+        })
+    }
+    fn history_json(&self) -> String {
+        serde_json::to_string(&self.history).expect("serialises")
+    }
+    fn state_json(&self) -> String {
+        self.to_json()
+    }
+}
+
+impl Strategy for Stage2 {
+    type Candidate = [f32];
+    type Outcome = FollowReport;
+
+    fn generation(&self) -> u32 {
+        self.generation
+    }
+    fn generations(&self) -> u32 {
+        self.settings.generations
+    }
+    fn ask(&self) -> Vec<(usize, &[f32])> {
+        Stage2::ask(self)
+    }
+    /// Equation 11's run on every training path, up to this generation's checktime.
+    fn evaluate(&self, weights: &[f32]) -> FollowReport {
+        Stage2::evaluate(self, weights)
+    }
+    fn tell(&mut self, outcomes: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
+        Stage2::tell(self, outcomes)
+    }
+    /// `[{"index": i, "report": {...}}]`.
+    fn tell_json(&mut self, text: &str) -> Result<bool, InputError> {
+        let told: Vec<ScoredReport> = crate::error::parse_json(text)?;
+        Stage2::tell(
+            self,
+            told.into_iter().map(|t| (t.index, t.report)).collect(),
+        )
+    }
+    fn last(&self) -> Option<Summary> {
+        self.history.last().map(|h| Summary {
+            generation: h.generation,
+            best: h.best,
+            mean: h.mean,
+        })
+    }
+    fn history_json(&self) -> String {
+        serde_json::to_string(&self.history).expect("serialises")
+    }
+    fn state_json(&self) -> String {
+        self.to_json()
+    }
+}
