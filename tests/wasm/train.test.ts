@@ -1,4 +1,4 @@
-// Stage 2 through the page's training coordinator (web/src/worker/trainer.ts)
+// Stage 2 through the page's training coordinator (web/src/worker/train-stage.ts)
 // over the real wasm package and fake pools that call `evaluate_brain` directly:
 // the history and champion are the same with 1 or 3 workers, whatever order
 // the reports come back in, and equal the native CLI's (`evoswim train`).
@@ -9,7 +9,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { EvalBrainsMessage, FromTrainer, TrainSettings, TrainSnapshotMessage } from '../../web/src/shared/protocol';
 import { evaluateBrains, type EvaluateBrainFn } from '../../web/src/worker/evaluator';
-import { Trainer } from '../../web/src/worker/trainer';
+import { TrainCoordinator } from '../../web/src/worker/train-stage';
 import { Training, evaluateBrain, type TrainStats } from '../../web/src/wasm';
 import { rng } from '../web/fake-pool';
 import { NATIVE, ROOT, initWasm } from './helpers';
@@ -21,7 +21,7 @@ const PATH = join(ROOT, 'public/paths/s-curve.json');
 const SMALL: TrainSettings = { seed: 13, population: 6, generations: 3, steps: 100 };
 
 let dir: string;
-const trainers: Trainer[] = [];
+const trainers: TrainCoordinator[] = [];
 
 beforeAll(() => {
   initWasm();
@@ -53,7 +53,7 @@ function train(settings: TrainSettings, workers: number, order: number, evaluate
   /** Replaced workers, to report ready once the coordinator's call is over. */
   const starting: number[] = [];
   const make = () =>
-    new Trainer({
+    new TrainCoordinator({
       create: (s, g, p) => Training.create(s, g, p),
       restore: (state) => Training.restore(state),
       post: (m) => posts.push(m),
@@ -204,7 +204,7 @@ describe('stage 2 training through the coordinator', () => {
     const posts: FromTrainer[] = [];
     const sent: EvalBrainsMessage[] = [];
     const made: Training[] = [];
-    const trainer = new Trainer({
+    const trainer = new TrainCoordinator({
       // A run that asks for the weights one past each index it hands out.
       create: (s, g, p) => {
         const t = Training.create(s, g, p);

@@ -2,7 +2,8 @@
 // sizes, what happens to late, duplicate, stale and failed results, and pause.
 import { describe, expect, it } from 'vitest';
 import type { EvalItem, EvolveSettings } from '../../web/src/shared/protocol';
-import { type EvolutionLike, poolSize, resultsJson } from '../../web/src/worker/coordinator';
+import { type EvolutionLike, resultsJson } from '../../web/src/worker/evolve-stage';
+import { poolSize } from '../../web/src/worker/run-coordinator';
 import { HANG_FACTOR, MAX_REPLACEMENTS, MIN_HANG_MS } from '../../web/src/worker/pool';
 import { DEPTH, MAX_BATCH } from '../../web/src/worker/schedule';
 import { FakePool, rng } from './fake-pool';

@@ -3,7 +3,7 @@
 // from a seeded generator (so results arrive out of order, across workers, and
 // reversed within a batch), with the real evaluator logic over a given evaluate.
 import type { EvalBatchMessage, FromCoordinator, FromEvaluator, PoolFault, ToCoordinator } from '../../web/src/shared/protocol';
-import { Coordinator, type EvolutionLike } from '../../web/src/worker/coordinator';
+import { EvolveCoordinator, type EvolutionLike } from '../../web/src/worker/evolve-stage';
 import { evaluateBatch, type EvaluateFn } from '../../web/src/worker/evaluator';
 
 /** A small deterministic generator (mulberry32) for the order of answers. */
@@ -26,7 +26,7 @@ export interface InFlight {
 }
 
 export class FakePool {
-  readonly coordinator: Coordinator;
+  readonly coordinator: EvolveCoordinator;
   /** Every message to the page, in order. */
   readonly posts: FromCoordinator[] = [];
   /** Batches sent and not yet answered. */
@@ -44,7 +44,7 @@ export class FakePool {
   clock = 0;
 
   constructor(make: { create(settings: string): EvolutionLike; restore(state: string): EvolutionLike }) {
-    this.coordinator = new Coordinator({
+    this.coordinator = new EvolveCoordinator({
       create: make.create,
       restore: make.restore,
       post: (msg) => this.posts.push(msg),

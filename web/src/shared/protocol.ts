@@ -206,42 +206,51 @@ export interface EvolveContinueMessage {
 export type EvolvePhase = 'running' | 'pausing' | 'paused' | 'done';
 
 /**
- * Coordinator → page: the whole picture, sent when a run starts or resumes,
- * after every generation, when a pause takes hold and when the run ends. `state`
- * (`Evolution.state_json()`) is what the page saves; `history` is
- * `history_json()`; `champion` the best genome so far (with provenance).
+ * What both stages' snapshots hold (`evolve-snapshot`, `train-snapshot`): the
+ * whole picture, sent when a run starts or resumes, after every generation,
+ * when it halts and when it ends. `state` is what the page saves (a reload
+ * resumes from it); `history` the run's `history_json()`; `champion` the best
+ * genome so far (stage 2's: with the best brain).
  */
-export interface EvolveSnapshotMessage {
-  type: 'evolve-snapshot';
+export interface RunSnapshot<Phase extends string> {
   /** Counts the runs this coordinator has started: messages of an older run are stale. */
   run: number;
-  phase: EvolvePhase;
+  phase: Phase;
   /** The generation being evaluated, 0-based: also how many are complete. */
   generation: number;
   generations: number;
-  population: number;
   /** Evaluations finished, and to do, in the current generation (elites are not run again). */
   evaluated: number;
   toEvaluate: number;
   /** Evaluation workers ready. */
   workers: number;
-  settings: string;
-  state: string;
   history: string;
   champion: string | null;
-  championEvaluation: string | null;
+  state: string;
   memory?: MemoryFigures;
 }
 
-/** Coordinator → page: evaluations came back (sent for every batch). */
-export interface EvolveProgressMessage {
-  type: 'evolve-progress';
+/** What both stages' progress messages hold (`evolve-progress`, `train-progress`): sent for every batch back. */
+export interface RunProgress {
   run: number;
-  phase: EvolvePhase;
   generation: number;
   evaluated: number;
   toEvaluate: number;
   workers: number;
+}
+
+/** Coordinator → page: a stage-1 snapshot; `state` is `Evolution.state_json()`, with the run's settings and its champion's evaluation. */
+export interface EvolveSnapshotMessage extends RunSnapshot<EvolvePhase> {
+  type: 'evolve-snapshot';
+  population: number;
+  settings: string;
+  championEvaluation: string | null;
+}
+
+/** Coordinator → page: evaluations came back (sent for every batch). */
+export interface EvolveProgressMessage extends RunProgress {
+  type: 'evolve-progress';
+  phase: EvolvePhase;
 }
 
 /** What failed: starting or resuming a run, an evaluation, or a worker of the pool. */
@@ -370,35 +379,14 @@ export interface TrainWatchedMessage {
 /** Where a training run stands. */
 export type TrainPhase = 'running' | 'stopped' | 'done';
 
-/**
- * Training coordinator → page: sent when a run starts, after every generation
- * and at the end. `history` is `Training.history_json()`; `champion` the genome
- * with the best brain so far.
- */
-export interface TrainSnapshotMessage {
+/** Training coordinator → page: a stage-2 snapshot; `state` is `Training.state_json()`. */
+export interface TrainSnapshotMessage extends RunSnapshot<TrainPhase> {
   type: 'train-snapshot';
-  run: number;
-  phase: TrainPhase;
-  generation: number;
-  generations: number;
-  evaluated: number;
-  toEvaluate: number;
-  workers: number;
-  history: string;
-  champion: string | null;
-  /** `Training.state_json()`: what a reload resumes from. */
-  state: string;
-  memory?: MemoryFigures;
 }
 
 /** Training coordinator → page: evaluations came back. */
-export interface TrainProgressMessage {
+export interface TrainProgressMessage extends RunProgress {
   type: 'train-progress';
-  run: number;
-  generation: number;
-  evaluated: number;
-  toEvaluate: number;
-  workers: number;
 }
 
 /** Training coordinator → page: something failed (one line); the run is stopped. */

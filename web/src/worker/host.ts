@@ -1,16 +1,52 @@
 // What both coordinator workers (evolve.worker.ts, train.worker.ts) do to meet
-// the worker scope: a pool of real evaluation workers (eval.worker.ts) for
-// their coordinator, and the page's messages handled once the simulation has
-// loaded in this worker's own wasm instance.
+// the worker scope (`serveCoordinator`): their run coordinator
+// (run-coordinator.ts), in this worker's own wasm instance, wired to the page
+// and to a pool of real evaluation workers (eval.worker.ts), with the page's
+// messages handled once the simulation has loaded.
 import { errorText, type FromEvaluator, type ToEvaluator } from '../shared/protocol';
-import { initWeb } from '../wasm';
+import { initWeb, wasmMemoryBytes } from '../wasm';
+import type { CoordinatorDeps, RunCoordinator, StageTypes } from './run-coordinator';
 
-/** What a pool's workers answer to (the `Coordinator` or the `Trainer`). */
+/** What a pool's workers answer to (the run coordinator). */
 export interface PoolOwner {
   fromEvaluator(worker: number, msg: FromEvaluator): void;
   workerFailed(worker: number, message: string): void;
   /** The watchdog, called every `WATCHDOG_MS` while a pool exists. */
   tick(): void;
+}
+
+/** The part of the dedicated worker scope a coordinator worker uses (checked under the DOM lib). */
+interface WorkerScope<T extends StageTypes> {
+  onmessage: ((event: MessageEvent<T['toCoordinator']>) => void) | null;
+  postMessage(message: T['fromCoordinator']): void;
+}
+
+/**
+ * Serves the coordinator `make` makes (the `what` worker's: 'evolution' or
+ * 'training') to the page, its pool's workers named `${prefix}${i + 1}`.
+ * `make` adds the stage's `create` and `restore` to the deps it is given.
+ */
+export function serveCoordinator<T extends StageTypes>(
+  what: string,
+  prefix: string,
+  make: (deps: Omit<CoordinatorDeps<T>, 'create' | 'restore'>) => RunCoordinator<T>,
+): void {
+  const scope = self as unknown as WorkerScope<T>;
+  const workers = evalWorkers(prefix, () => coordinator);
+  const coordinator: RunCoordinator<T> = make({
+    post: (msg) => scope.postMessage(msg),
+    send: (worker, msg) => workers.send(worker, msg),
+    spawn: (count) => workers.spawn(count),
+    respawn: (worker) => workers.respawn(worker),
+    memory: wasmMemoryBytes,
+  });
+  // The run lives in this worker's own wasm instance.
+  serveWhenLoaded(
+    scope,
+    what,
+    (msg) => coordinator.fromPage(msg),
+    (msg, message, loaded) => coordinator.pageFailed(msg, message, loaded),
+  );
 }
 
 /** How often the pool's owner looks for hung workers. */

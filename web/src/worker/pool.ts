@@ -1,6 +1,6 @@
-// The pool of evaluation workers that both coordinators drive (stage 1's
-// coordinator.ts and stage 2's trainer.ts): which workers are ready, replaced or
-// dead, which batches each holds, handing a generation's schedule out to them
+// The pool of evaluation workers that the run coordinator drives in either
+// stage (run-coordinator.ts): which workers are ready, replaced or dead, which
+// batches each holds, handing a generation's schedule out to them
 // (`schedule.ts`), telling a batch's results back, and a watchdog that finds a
 // worker that hangs. What a batch message holds and what telling means is the
 // caller's.

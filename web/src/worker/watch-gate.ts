@@ -1,7 +1,7 @@
-// Watch mode's hold between generations, for both coordinators (coordinator.ts,
-// trainer.ts): after a generation ends, the next is not handed out until the
-// page says the champion of the one that ended has been shown (a full swim
-// cycle at least). It only paces the run: what is evaluated, and every result,
+// Watch mode's hold between generations, for the run coordinator of either
+// stage (run-coordinator.ts): after a generation ends, the next is not handed
+// out until the page says the champion of the one that ended has been shown (a
+// full swim cycle at least). It only paces the run: what is evaluated, and every result,
 // stay the same, so a watched run equals an unwatched one bit for bit.
 // Pure (tests/web/watch-gate.test.ts).
 
