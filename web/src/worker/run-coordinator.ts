@@ -147,8 +147,9 @@ export interface Stage<T extends StageTypes> {
     halted: string;
     /** Ends the message of losing the last worker. */
     noneLeft: string;
-    /** Results that could not be told, and work that could not be handed out. */
+    /** Begins the message of results that could not be told. */
     told: string;
+    /** Begins the message of work that could not be handed out. */
     handedOut: string;
   };
 }
