@@ -23,8 +23,8 @@ where
     while !run.is_done() {
         let outcomes: Vec<_> = {
             let r = &*run;
-            let asked = r.ask();
-            pool.install(|| asked.par_iter().map(|(i, c)| (*i, r.evaluate(c))).collect())
+            let (asked, evaluate) = (r.ask(), r.evaluator());
+            pool.install(|| asked.par_iter().map(|(i, c)| (*i, evaluate(c))).collect())
         };
         run.tell(outcomes)
             .map_err(|e| Failure::Internal(e.to_string()))?;

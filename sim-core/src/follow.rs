@@ -497,42 +497,77 @@ fn to_path(points: &[[f32; 3]]) -> Result<Path, crate::error::InputError> {
 }
 
 impl EvalContext {
+    /// One brain's report; builds a [`BrainEvaluator`] for it alone (to evaluate
+    /// many brains of a generation, build that once).
     pub fn evaluate(&self, weights: &[f32]) -> Result<FollowReport, crate::error::InputError> {
-        let dofs = develop(&self.creature).dofs();
-        if weights.len() != crate::brain::chromosome_length(dofs, self.hidden) {
-            return Err(crate::error::InputError::new(
-                "weights",
-                "do not fit the creature",
-            ));
-        }
-        if self.extra_paths.len() != self.extra_placements.len() {
+        BrainEvaluator::new(self)?.evaluate(weights)
+    }
+}
+
+/// Stage 2's evaluation of a generation's brains, built once from its
+/// [`EvalContext`]: the paths made and the context checked once, not for every
+/// brain. Evaluating is pure, so any thread or worker may share one.
+#[derive(Clone, Debug)]
+pub struct BrainEvaluator {
+    creature: Genotype,
+    /// The brain's length for this creature (`crate::brain::chromosome_length`).
+    weights: usize,
+    hidden: usize,
+    /// The training path first, then any more, each with its placement.
+    runs: Vec<(Path, Placement)>,
+    settings: FollowSettings,
+}
+
+impl BrainEvaluator {
+    /// Refuses, in one line, a context whose extra paths and placements do not
+    /// pair up, or whose paths are not valid.
+    pub fn new(ctx: &EvalContext) -> Result<BrainEvaluator, crate::error::InputError> {
+        if ctx.extra_paths.len() != ctx.extra_placements.len() {
             return Err(crate::error::InputError::new(
                 "extra_placements",
                 "one placement per extra path",
+            ));
+        }
+        let mut runs = vec![(to_path(&ctx.path_points)?, ctx.placement)];
+        for (points, place) in ctx.extra_paths.iter().zip(&ctx.extra_placements) {
+            runs.push((to_path(points)?, *place));
+        }
+        Ok(BrainEvaluator {
+            weights: crate::brain::chromosome_length(develop(&ctx.creature).dofs(), ctx.hidden),
+            creature: ctx.creature.clone(),
+            hidden: ctx.hidden,
+            runs,
+            settings: ctx.settings.clone(),
+        })
+    }
+
+    /// One brain's report on every path (one path: its `follow`; more:
+    /// [`combine`]d). Refuses weights that do not fit the creature.
+    pub fn evaluate(&self, weights: &[f32]) -> Result<FollowReport, crate::error::InputError> {
+        if weights.len() != self.weights {
+            return Err(crate::error::InputError::new(
+                "weights",
+                "do not fit the creature",
             ));
         }
         let brain = BrainGene {
             hidden: self.hidden,
             weights: weights.to_vec(),
         };
-        let mut reports = vec![follow(
-            &self.creature,
-            Some(&brain),
-            &to_path(&self.path_points)?,
-            &self.placement,
-            &self.settings,
-            &mut (),
-        )];
-        for (points, place) in self.extra_paths.iter().zip(&self.extra_placements) {
-            reports.push(follow(
-                &self.creature,
-                Some(&brain),
-                &to_path(points)?,
-                place,
-                &self.settings,
-                &mut (),
-            ));
-        }
+        let reports: Vec<FollowReport> = self
+            .runs
+            .iter()
+            .map(|(path, place)| {
+                follow(
+                    &self.creature,
+                    Some(&brain),
+                    path,
+                    place,
+                    &self.settings,
+                    &mut (),
+                )
+            })
+            .collect();
         Ok(combine(&reports))
     }
 }

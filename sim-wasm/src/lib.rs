@@ -149,8 +149,8 @@ impl Swimmer {
 }
 
 use sim_core::ga::evaluation::{evaluate, EvalSettings};
-use sim_core::ga::strategy::Strategy;
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
+use sim_core::ga::strategy::Strategy;
 
 /// One stage-1 evaluation, for a pool worker: the genome JSON in, the evaluation
 /// JSON (`{fitness, distance, steps, outcome}`) out. `cull` is the interim cull's
@@ -389,6 +389,30 @@ pub fn evaluate_brain(context_json: &str, weights: &[f32]) -> Result<String, JsE
         sim_core::error::parse_json(context_json).map_err(err)?;
     let r: FollowReport = ctx.evaluate(weights).map_err(err)?;
     Ok(serde_json::to_string(&r).expect("serialises"))
+}
+
+/// Stage 2's evaluation of a generation's brains for a pool worker, built once
+/// from `Training.context_json()` (the context parsed and its paths made once):
+/// `evaluate` gives what `evaluate_brain` gives for the same context. Call `free()`.
+#[wasm_bindgen]
+pub struct BrainEvaluator(sim_core::follow::BrainEvaluator);
+
+#[wasm_bindgen]
+impl BrainEvaluator {
+    #[wasm_bindgen(constructor)]
+    pub fn new(context_json: &str) -> Result<BrainEvaluator, JsError> {
+        let ctx: sim_core::follow::EvalContext =
+            sim_core::error::parse_json(context_json).map_err(err)?;
+        sim_core::follow::BrainEvaluator::new(&ctx)
+            .map(BrainEvaluator)
+            .map_err(err)
+    }
+
+    /// One brain's report JSON.
+    pub fn evaluate(&self, weights: &[f32]) -> Result<String, JsError> {
+        let r: FollowReport = self.0.evaluate(weights).map_err(err)?;
+        Ok(serde_json::to_string(&r).expect("serialises"))
+    }
 }
 
 /// A creature with its brain swimming a path, for drawing. Call `free()`.

@@ -8,9 +8,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { EvalBrainsMessage, FromTrainer, TrainSettings, TrainSnapshotMessage } from '../../web/src/shared/protocol';
-import { evaluateBrains, type EvaluateBrainFn } from '../../web/src/worker/evaluator';
+import { cachedBrainEvaluation, evaluateBrains, type BrainEvaluatorLike, type EvaluateBrainFn } from '../../web/src/worker/evaluator';
 import { TrainCoordinator } from '../../web/src/worker/train-stage';
-import { Training, evaluateBrain, type TrainStats } from '../../web/src/wasm';
+import { BrainEvaluator, Training, evaluateBrain, type TrainStats } from '../../web/src/wasm';
 import { rng } from '../web/fake-pool';
 import { NATIVE, ROOT, initWasm } from './helpers';
 
@@ -187,6 +187,52 @@ describe('stage 2 training through the coordinator', () => {
         throw new Error('boom\nline 2');
       }),
     ).toThrow(/evaluation failed: boom line 2; training stopped/);
+  });
+
+  it('evaluates a generation\'s brains through one evaluator, to evaluate_brain\'s bytes', () => {
+    // The pool workers build each generation's context once (BrainEvaluator), not for every brain.
+    const made: string[] = [];
+    let freed = 0;
+    const cached = cachedBrainEvaluation((context): BrainEvaluatorLike => {
+      made.push(context);
+      const e = BrainEvaluator.create(context);
+      return {
+        evaluate: (w) => e.evaluate(w),
+        free: () => {
+          freed++;
+          e.free();
+        },
+      };
+    });
+    const t = Training.create(JSON.stringify({ ...SMALL, generations: 2 }), readFileSync(CREATURE, 'utf8'), readFileSync(PATH, 'utf8'));
+    try {
+      const contexts: string[] = [];
+      while (!t.isDone()) {
+        const context = t.contextJson();
+        contexts.push(context);
+        const told = t.ask().map((index) => {
+          const w = t.weights(index);
+          const report = cached(context, w);
+          expect(report).toBe(evaluateBrain(context, w));
+          return `{"index":${index},"report":${report}}`;
+        });
+        t.tellJson(`[${told.join(',')}]`);
+      }
+      // Two generations, two contexts (the checktime changes), one evaluator each; the first freed.
+      expect(contexts[1]).not.toBe(contexts[0]);
+      expect(made).toEqual(contexts);
+      expect(freed).toBe(1);
+      // A context the core refuses is one line, and the next good one works again.
+      expect(() => cached('{"creature": 1}', new Float32Array(3))).toThrow(/creature/);
+      const [, last = ''] = contexts;
+      const w = t.weights(0);
+      expect(cached(last, w)).toBe(evaluateBrain(last, w));
+      expect(() => cached(last, new Float32Array(1))).toThrow(/^weights: do not fit the creature$/);
+    } finally {
+      t.free();
+    }
+    // The whole coordinator's run is the same with the cached evaluation.
+    expect(train(SMALL, 2, 3, cachedBrainEvaluation((c) => BrainEvaluator.create(c))).history).toEqual(train(SMALL, 1, 1).history);
   });
 
   it('refuses the weights of an index outside the population with one line', () => {

@@ -326,6 +326,27 @@ export function evaluateBrain(context: string, weights: Float32Array): string {
   return pkg.evaluate_brain(context, weights);
 }
 
+/**
+ * Stage 2's evaluation of a generation's brains, built once from its context
+ * (`Training.contextJson()`): `evaluate` gives `evaluateBrain`'s text for the
+ * same context. Owns wasm memory: call `free()`.
+ */
+export class BrainEvaluator extends Owned<pkg.BrainEvaluator> {
+  private constructor(raw: pkg.BrainEvaluator) {
+    super(raw, 'BrainEvaluator');
+  }
+
+  /** Throws a one-line Error for a context the core refuses. */
+  static create(context: string): BrainEvaluator {
+    return new BrainEvaluator(new pkg.BrainEvaluator(context));
+  }
+
+  /** One brain's report, as the exact JSON text the core wrote. Throws a one-line Error for weights that do not fit. */
+  evaluate(weights: Float32Array): string {
+    return this.live.evaluate(weights);
+  }
+}
+
 /** `evoswim follow` through the wasm build, as JSON text. */
 export function followJson(genome: string, path: string, steps?: number, physics?: string): string {
   return pkg.follow_json(genome, path, steps ?? null, physics ?? null);

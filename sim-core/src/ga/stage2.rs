@@ -16,7 +16,9 @@ use crate::brain::{chromosome_length, inputs, BrainGene, MAX_WEIGHT};
 use crate::development::develop;
 use crate::drag::DragForm;
 use crate::error::{check_range, InputError};
-use crate::follow::{placement_in, EvalContext, FollowReport, FollowSettings, Group, Placement};
+use crate::follow::{
+    placement_in, BrainEvaluator, EvalContext, FollowReport, FollowSettings, Group, Placement,
+};
 use crate::ga::selection::{roulette, tournament};
 use crate::ga::vector::{crossover_points, mutate_weights};
 use crate::genotype::Genotype;
@@ -308,11 +310,17 @@ impl Stage2 {
         }
     }
 
-    /// Evaluates one weight vector of this generation. Pure.
+    /// Evaluates one weight vector of this generation. Pure. (For many, build
+    /// [`Stage2::brain_evaluator`] once.)
     pub fn evaluate(&self, weights: &[f32]) -> FollowReport {
-        self.context()
+        self.brain_evaluator()
             .evaluate(weights)
             .expect("the population fits the creature")
+    }
+
+    /// This generation's evaluation of brains, built once.
+    pub fn brain_evaluator(&self) -> BrainEvaluator {
+        BrainEvaluator::new(&self.context()).expect("a run's own context is valid")
     }
 
     pub fn ask(&self) -> Vec<(usize, &[f32])> {

@@ -26,6 +26,9 @@ pub struct Summary {
     pub mean: f64,
 }
 
+/// A generation's evaluation of one candidate: a function of the candidate alone.
+pub type Evaluator<'a, C, O> = Box<dyn Fn(&C) -> O + Sync + 'a>;
+
 /// A stage's genetic algorithm, ask/tell.
 pub trait Strategy {
     /// What is evaluated: a genotype (stage 1) or a brain's weights (stage 2).
@@ -42,9 +45,14 @@ pub trait Strategy {
     }
     /// This generation's candidates still to evaluate, by index.
     fn ask(&self) -> Vec<(usize, &Self::Candidate)>;
-    /// One candidate's outcome under this generation's settings; pure, so any
-    /// thread or worker may run it.
-    fn evaluate(&self, candidate: &Self::Candidate) -> Self::Outcome;
+    /// This generation's evaluation, built once for all its candidates (stage
+    /// 2's creature and paths are made once, not for every brain); pure, so any
+    /// thread may run it on any candidate.
+    fn evaluator(&self) -> Evaluator<'_, Self::Candidate, Self::Outcome>;
+    /// One candidate's outcome under this generation's settings.
+    fn evaluate(&self, candidate: &Self::Candidate) -> Self::Outcome {
+        (self.evaluator())(candidate)
+    }
     /// Takes back outcomes by index; true when a generation ended. Refuses, in
     /// one line naming the individual, an index or an outcome the run cannot have.
     fn tell(&mut self, outcomes: Vec<(usize, Self::Outcome)>) -> Result<bool, InputError>;
@@ -72,8 +80,9 @@ impl Strategy for Stage1 {
         Stage1::ask(self)
     }
     /// Equation 10's run, with this generation's interim cull.
-    fn evaluate(&self, genotype: &Genotype) -> Evaluation {
-        evaluate(genotype, &self.settings.eval(), self.cull_threshold())
+    fn evaluator(&self) -> Evaluator<'_, Genotype, Evaluation> {
+        let (settings, cull) = (self.settings.eval(), self.cull_threshold());
+        Box::new(move |genotype| evaluate(genotype, &settings, cull))
     }
     fn tell(&mut self, outcomes: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
         Stage1::tell(self, outcomes)
@@ -115,8 +124,13 @@ impl Strategy for Stage2 {
         Stage2::ask(self)
     }
     /// Equation 11's run on every training path, up to this generation's checktime.
-    fn evaluate(&self, weights: &[f32]) -> FollowReport {
-        Stage2::evaluate(self, weights)
+    fn evaluator(&self) -> Evaluator<'_, [f32], FollowReport> {
+        let brains = self.brain_evaluator();
+        Box::new(move |weights| {
+            brains
+                .evaluate(weights)
+                .expect("the population fits the creature")
+        })
     }
     fn tell(&mut self, outcomes: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
         Stage2::tell(self, outcomes)

@@ -2,8 +2,8 @@
 // another (stage 1's genomes or stage 2's brains), for the coordinator
 // (evolve.worker.ts or train.worker.ts) that made it.
 import { assertNever, errorText, type FromEvaluator, type PoolFault, type ToEvaluator } from '../shared/protocol';
-import { evaluateBrain, evaluateJson, initWeb, wasmMemoryBytes } from '../wasm';
-import { evaluateBatch, evaluateBrains } from './evaluator';
+import { BrainEvaluator, evaluateJson, initWeb, wasmMemoryBytes } from '../wasm';
+import { cachedBrainEvaluation, evaluateBatch, evaluateBrains } from './evaluator';
 
 /** The part of the dedicated worker scope this file uses (checked under the DOM lib). */
 interface WorkerScope {
@@ -26,6 +26,9 @@ const ready = initWeb().then(
     return false;
   },
 );
+
+/** Stage 2's brains, each generation's context built once. */
+const evaluateBrain = cachedBrainEvaluation((context) => BrainEvaluator.create(context));
 
 /** Results carry this worker's wasm memory size. */
 function withMemory(msg: FromEvaluator): FromEvaluator {

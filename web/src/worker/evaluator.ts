@@ -27,3 +27,27 @@ export function evaluateBrains(evaluate: EvaluateBrainFn, msg: EvalBrainsMessage
     return { type: 'eval-error', batch: msg.batch, message: errorText(e) };
   }
 }
+
+/** What `cachedBrainEvaluation` keeps (web/src/wasm.ts's `BrainEvaluator`). */
+export interface BrainEvaluatorLike {
+  evaluate(weights: Float32Array): string;
+  free(): void;
+}
+
+/**
+ * `evaluate_brain` with each context built once: the batches of a generation
+ * share one context text, so one evaluator (its creature and paths made once)
+ * is kept while the text stays the same, and freed when it changes. The reports
+ * are those of `evaluate_brain` to the byte.
+ */
+export function cachedBrainEvaluation(make: (context: string) => BrainEvaluatorLike): EvaluateBrainFn {
+  let kept: { context: string; evaluator: BrainEvaluatorLike } | null = null;
+  return (context, weights) => {
+    if (kept?.context !== context) {
+      kept?.evaluator.free();
+      kept = null;
+      kept = { context, evaluator: make(context) };
+    }
+    return kept.evaluator.evaluate(weights);
+  };
+}
