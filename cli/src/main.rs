@@ -405,53 +405,24 @@ trait StageSettings: serde::de::DeserializeOwned + Default {
     fn validate(&self) -> Result<(), sim_core::error::InputError>;
 }
 
-impl StageSettings for sim_core::ga::stage1::EvolveSettings {
-    fn shared(
-        &mut self,
-    ) -> (
-        &mut u64,
-        &mut usize,
-        &mut u32,
-        &mut u32,
-        &mut PhysicsSettings,
-    ) {
-        let s = self;
-        (
-            &mut s.seed,
-            &mut s.population,
-            &mut s.generations,
-            &mut s.steps,
-            &mut s.physics,
-        )
-    }
-    fn validate(&self) -> Result<(), sim_core::error::InputError> {
-        sim_core::ga::stage1::EvolveSettings::validate(self)
-    }
+/// Both stages' settings name the shared fields alike.
+macro_rules! stage_settings_of {
+    ($($settings:ty),*) => {$(
+        impl StageSettings for $settings {
+            fn shared(&mut self) -> (&mut u64, &mut usize, &mut u32, &mut u32, &mut PhysicsSettings) {
+                let s = self;
+                (&mut s.seed, &mut s.population, &mut s.generations, &mut s.steps, &mut s.physics)
+            }
+            fn validate(&self) -> Result<(), sim_core::error::InputError> {
+                <$settings>::validate(self)
+            }
+        }
+    )*};
 }
-
-impl StageSettings for sim_core::ga::stage2::TrainSettings {
-    fn shared(
-        &mut self,
-    ) -> (
-        &mut u64,
-        &mut usize,
-        &mut u32,
-        &mut u32,
-        &mut PhysicsSettings,
-    ) {
-        let s = self;
-        (
-            &mut s.seed,
-            &mut s.population,
-            &mut s.generations,
-            &mut s.steps,
-            &mut s.physics,
-        )
-    }
-    fn validate(&self) -> Result<(), sim_core::error::InputError> {
-        sim_core::ga::stage2::TrainSettings::validate(self)
-    }
-}
+stage_settings_of!(
+    sim_core::ga::stage1::EvolveSettings,
+    sim_core::ga::stage2::TrainSettings
+);
 
 /// A stage's settings: the `--settings` file (or the defaults) with the flags
 /// given over it (`more` sets the stage's own), checked against the file; and

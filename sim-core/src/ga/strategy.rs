@@ -6,14 +6,16 @@
 //! Stage 1 ([`Stage1`]) proposes genotypes and takes back [`Evaluation`]s
 //! (equation 10); stage 2 ([`Stage2`]) proposes brains' weight vectors and takes
 //! back [`FollowReport`]s (equation 11). Whatever drives a run, whichever stage,
-//! is written once against this trait.
+//! is written once against this trait; each stage says only what differs.
 
 use crate::error::InputError;
 use crate::follow::{FollowReport, ScoredReport};
 use crate::ga::evaluation::{evaluate, Evaluation, Scored};
-use crate::ga::stage1::Stage1;
-use crate::ga::stage2::Stage2;
+use crate::ga::stage1::{GenerationStats, Stage1};
+use crate::ga::stage2::{Stage2, TrainStats};
 use crate::genotype::Genotype;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 /// One finished generation's figures, the same for both stages.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,55 +28,113 @@ pub struct Summary {
     pub mean: f64,
 }
 
+/// A stage's record of one generation, of which every stage has the [`Summary`].
+pub trait Figures: Serialize {
+    fn summary(&self) -> Summary;
+}
+
+impl Figures for GenerationStats {
+    fn summary(&self) -> Summary {
+        Summary {
+            generation: self.generation,
+            best: self.best,
+            mean: self.mean,
+        }
+    }
+}
+
+impl Figures for TrainStats {
+    fn summary(&self) -> Summary {
+        Summary {
+            generation: self.generation,
+            best: self.best,
+            mean: self.mean,
+        }
+    }
+}
+
 /// A generation's evaluation of one candidate: a function of the candidate alone.
 pub type Evaluator<'a, C, O> = Box<dyn Fn(&C) -> O + Sync + 'a>;
 
 /// A stage's genetic algorithm, ask/tell.
-pub trait Strategy {
+pub trait Strategy: Serialize {
     /// What is evaluated: a genotype (stage 1) or a brain's weights (stage 2).
     type Candidate: ?Sized;
     /// What an evaluation gives back.
     type Outcome;
+    /// An outcome as a worker sends it back: `{"index": i, <outcome>}`.
+    type Told: DeserializeOwned + Into<(usize, Self::Outcome)>;
+    /// One finished generation's record.
+    type Figures: Figures;
 
     /// The generation being evaluated (0-based); `generations()` when done.
     fn generation(&self) -> u32;
     /// The generations the run has in all.
     fn generations(&self) -> u32;
-    fn is_done(&self) -> bool {
-        self.generation() >= self.generations()
-    }
+    /// Every finished generation's record, the first first.
+    fn history(&self) -> &[Self::Figures];
     /// This generation's candidates still to evaluate, by index.
     fn ask(&self) -> Vec<(usize, &Self::Candidate)>;
     /// This generation's evaluation, built once for all its candidates (stage
     /// 2's creature and paths are made once, not for every brain); pure, so any
     /// thread may run it on any candidate.
     fn evaluator(&self) -> Evaluator<'_, Self::Candidate, Self::Outcome>;
+    /// Takes back outcomes by index; true when a generation ended. Refuses, in
+    /// one line naming the individual, an index or an outcome the run cannot have.
+    fn tell(&mut self, outcomes: Vec<(usize, Self::Outcome)>) -> Result<bool, InputError>;
+
+    fn is_done(&self) -> bool {
+        self.generation() >= self.generations()
+    }
     /// One candidate's outcome under this generation's settings.
     fn evaluate(&self, candidate: &Self::Candidate) -> Self::Outcome {
         (self.evaluator())(candidate)
     }
-    /// Takes back outcomes by index; true when a generation ended. Refuses, in
-    /// one line naming the individual, an index or an outcome the run cannot have.
-    fn tell(&mut self, outcomes: Vec<(usize, Self::Outcome)>) -> Result<bool, InputError>;
     /// As `tell`, from the JSON a worker sends: `[{"index": i, <outcome>}]`.
-    fn tell_json(&mut self, text: &str) -> Result<bool, InputError>;
+    fn tell_json(&mut self, text: &str) -> Result<bool, InputError> {
+        let told: Vec<Self::Told> = crate::error::parse_json(text)?;
+        self.tell(told.into_iter().map(Into::into).collect())
+    }
     /// The last generation finished.
-    fn last(&self) -> Option<Summary>;
-    /// Every finished generation's figures, as JSON.
-    fn history_json(&self) -> String;
+    fn last(&self) -> Option<Summary> {
+        self.history().last().map(Figures::summary)
+    }
+    /// Every finished generation's record, as JSON.
+    fn history_json(&self) -> String {
+        serde_json::to_string(self.history()).expect("serialises")
+    }
     /// The whole state, as JSON, to save and resume from.
-    fn state_json(&self) -> String;
+    fn state_json(&self) -> String {
+        serde_json::to_string(self).expect("state serialises")
+    }
+}
+
+impl From<Scored> for (usize, Evaluation) {
+    fn from(s: Scored) -> Self {
+        (s.index, s.evaluation)
+    }
+}
+
+impl From<ScoredReport> for (usize, FollowReport) {
+    fn from(s: ScoredReport) -> Self {
+        (s.index, s.report)
+    }
 }
 
 impl Strategy for Stage1 {
     type Candidate = Genotype;
     type Outcome = Evaluation;
+    type Told = Scored;
+    type Figures = GenerationStats;
 
     fn generation(&self) -> u32 {
         self.generation
     }
     fn generations(&self) -> u32 {
         self.settings.generations
+    }
+    fn history(&self) -> &[GenerationStats] {
+        &self.history
     }
     fn ask(&self) -> Vec<(usize, &Genotype)> {
         Stage1::ask(self)
@@ -87,38 +147,22 @@ impl Strategy for Stage1 {
     fn tell(&mut self, outcomes: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
         Stage1::tell(self, outcomes)
     }
-    /// `[{"index": i, "evaluation": {...}}]`.
-    fn tell_json(&mut self, text: &str) -> Result<bool, InputError> {
-        let told: Vec<Scored> = crate::error::parse_json(text)?;
-        Stage1::tell(
-            self,
-            told.into_iter().map(|t| (t.index, t.evaluation)).collect(),
-        )
-    }
-    fn last(&self) -> Option<Summary> {
-        self.history.last().map(|h| Summary {
-            generation: h.generation,
-            best: h.best,
-            mean: h.mean,
-        })
-    }
-    fn history_json(&self) -> String {
-        serde_json::to_string(&self.history).expect("serialises")
-    }
-    fn state_json(&self) -> String {
-        self.to_json()
-    }
 }
 
 impl Strategy for Stage2 {
     type Candidate = [f32];
     type Outcome = FollowReport;
+    type Told = ScoredReport;
+    type Figures = TrainStats;
 
     fn generation(&self) -> u32 {
         self.generation
     }
     fn generations(&self) -> u32 {
         self.settings.generations
+    }
+    fn history(&self) -> &[TrainStats] {
+        &self.history
     }
     fn ask(&self) -> Vec<(usize, &[f32])> {
         Stage2::ask(self)
@@ -134,26 +178,5 @@ impl Strategy for Stage2 {
     }
     fn tell(&mut self, outcomes: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
         Stage2::tell(self, outcomes)
-    }
-    /// `[{"index": i, "report": {...}}]`.
-    fn tell_json(&mut self, text: &str) -> Result<bool, InputError> {
-        let told: Vec<ScoredReport> = crate::error::parse_json(text)?;
-        Stage2::tell(
-            self,
-            told.into_iter().map(|t| (t.index, t.report)).collect(),
-        )
-    }
-    fn last(&self) -> Option<Summary> {
-        self.history.last().map(|h| Summary {
-            generation: h.generation,
-            best: h.best,
-            mean: h.mean,
-        })
-    }
-    fn history_json(&self) -> String {
-        serde_json::to_string(&self.history).expect("serialises")
-    }
-    fn state_json(&self) -> String {
-        self.to_json()
     }
 }
