@@ -6,7 +6,7 @@ use clap::error::{ContextKind, ContextValue, ErrorKind};
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use sim_core::physics::integrator::Integrator;
 use sim_core::physics::EngineKind;
-use sim_core::swim::MAX_STEPS;
+use sim_core::tasks::swim::MAX_STEPS;
 
 pub type Fail = String;
 
@@ -87,7 +87,7 @@ pub struct DragArgs {
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = vec3(-1e4, 1e4))]
     pub angular: [f32; 3],
     /// The water's density (kg/m³).
-    #[arg(long, value_name = "RHO", default_value_t = sim_core::ranges::WATER_DENSITY,
+    #[arg(long, value_name = "RHO", default_value_t = sim_core::creature::table1::WATER_DENSITY,
           value_parser = real(1e-6, 1e5))]
     pub density: f32,
     /// The hemisphere torque as the paper prints it, not the consistent form.
@@ -114,7 +114,7 @@ pub struct SwimArgs {
     pub poses: Option<String>,
     /// Equation 10's heading: the displacement over this long (s); 0 the last step's velocity.
     #[arg(long, value_name = "SECONDS",
-          value_parser = real(0.0, sim_core::fitness::MAX_HEADING_WINDOW))]
+          value_parser = real(0.0, sim_core::tasks::fitness::MAX_HEADING_WINDOW))]
     pub heading_window: Option<f32>,
     /// rapier's solver iterations (--engine rapier only) [default: 1].
     #[arg(long, value_name = "N", value_parser = whole(1, 64))]
@@ -263,10 +263,10 @@ pub struct PhysicsArgs {
     #[arg(long, value_name = "K", value_parser = whole(1, 1000))]
     pub substeps: Option<u32>,
     /// The muscles' maximum stress (Pa).
-    #[arg(long, value_name = "PA", value_parser = real_in(sim_core::mass::MUSCLE_STRESS_RANGE))]
+    #[arg(long, value_name = "PA", value_parser = real_in(sim_core::physics::mass::MUSCLE_STRESS_RANGE))]
     pub muscle_stress: Option<f32>,
     /// The muscles' time constant (s).
-    #[arg(long, value_name = "SECONDS", value_parser = real_in(sim_core::mass::MUSCLE_TIME_RANGE))]
+    #[arg(long, value_name = "SECONDS", value_parser = real_in(sim_core::physics::mass::MUSCLE_TIME_RANGE))]
     pub muscle_time: Option<f32>,
 }
 

@@ -9,12 +9,12 @@ mod progress;
 
 use args::{Command, Fail, PhysicsArgs};
 use files::read_text_file;
-use sim_core::drag::{DragCoefficients, DragForm};
-use sim_core::genotype::Genotype;
+use sim_core::physics::drag::{DragCoefficients, DragForm};
+use sim_core::creature::genotype::Genotype;
 use sim_core::physics::integrator::Integrator;
-use sim_core::random::random_genotype;
-use sim_core::swim::{swim_with, SwimSettings};
-use sim_core::world::{PhysicsSettings, WorldSettings};
+use sim_core::creature::random::random_genotype;
+use sim_core::tasks::swim::{swim_with, SwimSettings};
+use sim_core::physics::world::{PhysicsSettings, WorldSettings};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -83,10 +83,10 @@ fn load_genome(path: &str) -> Result<Genotype, Failure> {
 }
 
 /// Reads and validates a path file.
-fn load_path(path: &str) -> Result<sim_core::path::Path, Failure> {
+fn load_path(path: &str) -> Result<sim_core::tasks::path::Path, Failure> {
     let text =
         read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
-    sim_core::path::Path::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
+    sim_core::tasks::path::Path::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
 }
 
 fn write_file(path: &str, text: &str) -> Result<(), Failure> {
@@ -104,7 +104,7 @@ fn cmd_random(a: args::RandomArgs) -> Result<String, Failure> {
         "made_by": format!("evoswim random --seed {seed}"),
         "seed": seed,
     }));
-    let ph = sim_core::development::develop(&g);
+    let ph = sim_core::creature::development::develop(&g);
     write_file(out, &(g.to_json() + "\n"))?;
     Ok(to_json(serde_json::json!({
         "out": out,
@@ -173,15 +173,15 @@ fn cmd_swim(a: args::SwimArgs) -> Result<String, Failure> {
     let report = swim_with(&genotype, &settings, |s| {
         if let Some((_, buf)) = poses.as_mut() {
             if s.steps_done() == 1 {
-                buf.push_str(&sim_core::swim::poses_header(s));
+                buf.push_str(&sim_core::tasks::swim::poses_header(s));
                 buf.push('\n');
-                buf.push_str(&sim_core::swim::poses_start_line(
+                buf.push_str(&sim_core::tasks::swim::poses_start_line(
                     &genotype,
                     &settings.world,
                 ));
                 buf.push('\n');
             }
-            buf.push_str(&sim_core::swim::poses_line(s));
+            buf.push_str(&sim_core::tasks::swim::poses_line(s));
             buf.push('\n');
         }
         if let Some((_, buf)) = trace.as_mut() {
@@ -207,7 +207,7 @@ fn cmd_swim(a: args::SwimArgs) -> Result<String, Failure> {
     if let Some((p, mut buf)) = poses {
         if buf.is_empty() {
             // Not one good step: the header and the start.
-            buf = sim_core::swim::poses_start(&genotype, &settings.world);
+            buf = sim_core::tasks::swim::poses_start(&genotype, &settings.world);
         }
         write_file(&p, &buf)?;
     }
@@ -243,7 +243,7 @@ fn cmd_bench(a: args::BenchArgs) -> Result<String, Failure> {
     let busy: f64 = results.iter().map(|r| r.0).sum();
     let total_steps: u64 = results.iter().map(|r| r.1).sum();
     let physics_steps: f64 = results.iter().map(|r| r.1 as f64 * r.2).sum();
-    let ph = sim_core::development::develop(&genotype);
+    let ph = sim_core::creature::development::develop(&genotype);
     Ok(to_json(serde_json::json!({
         "creature": path,
         "micros_per_step": busy * 1e6 / total_steps as f64,
@@ -290,7 +290,7 @@ fn physics_flags(p: &PhysicsSettings) -> String {
         }
         Integrator::Paper => " --physics paper".into(),
     };
-    let d = sim_core::mass::Muscle::default();
+    let d = sim_core::physics::mass::Muscle::default();
     if p.muscle.stress != d.stress {
         f += &format!(" --muscle-stress {}", p.muscle.stress);
     }
@@ -316,7 +316,7 @@ fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
     generations::run_to_end(&mut run, &pool, &mut bar)?;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
-    let ph = sim_core::development::develop(&champion.genotype);
+    let ph = sim_core::creature::development::develop(&champion.genotype);
     let mut best = champion.genotype.clone();
     let made_by = format!(
         "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
@@ -475,7 +475,7 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
     let path = load_path(path_file)?;
     let start = std::time::Instant::now();
     // More training paths, comma-separated: each brain is scored on all of them.
-    let extra: Vec<sim_core::path::Path> = match &a.also_paths {
+    let extra: Vec<sim_core::tasks::path::Path> = match &a.also_paths {
         Some(list) => list
             .split(',')
             .filter(|f| !f.is_empty())
@@ -524,7 +524,7 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
         "population": settings.population,
         "steps": settings.steps,
         "hidden": run.hidden,
-        "weights": sim_core::brain::chromosome_length(run.dofs, run.hidden),
+        "weights": sim_core::creature::brain::chromosome_length(run.dofs, run.hidden),
         "seed": settings.seed,
         "threads": threads,
         "evaluations": run.total_evaluations,
@@ -535,15 +535,15 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
 
 /// How well a creature (with its brain, if it has one) follows a path.
 fn cmd_follow(a: args::FollowArgs) -> Result<String, Failure> {
-    use sim_core::follow::{follow, report_json, report_settings};
+    use sim_core::tasks::follow::{follow, report_json, report_settings};
     let physics = physics(&a.physics, PhysicsSettings::default())?;
     let creature = load_genome(&a.creature)?;
     let path = load_path(&a.path)?;
     let (settings, place) = report_settings(&creature, &path, a.steps, &physics)
         .map_err(|e| Failure::Input(e.to_string()))?;
     struct Trace(Option<String>);
-    impl sim_core::follow::Observer for Trace {
-        fn step(&mut self, s: &sim_core::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
+    impl sim_core::tasks::follow::Observer for Trace {
+        fn step(&mut self, s: &sim_core::physics::world::Swimmer, target: glam::Vec3, _o: &[f32]) {
             if let Some(buf) = self.0.as_mut() {
                 let c = s.com();
                 buf.push_str(&format!(
@@ -585,16 +585,16 @@ fn cmd_mjcf(a: args::MjcfArgs) -> Result<String, Failure> {
     let path = a.creature.as_str();
     let dt = a.dt;
     let genotype = load_genome(path)?;
-    let ph = sim_core::development::develop(&genotype);
+    let ph = sim_core::creature::development::develop(&genotype);
     // MuJoCo's timestep: the physics step. Adaptive steps vary; their typical size
     // is the reference's (`--substeps 50`) unless a count is given.
     let physics = physics(&a.physics, PhysicsSettings::default())?;
     let substeps = match physics.integrator {
-        Integrator::Adaptive => sim_core::world::REFERENCE_SUBSTEPS,
+        Integrator::Adaptive => sim_core::physics::world::REFERENCE_SUBSTEPS,
         _ => physics.substeps,
     };
     let timestep = dt / substeps as f32;
-    let xml = sim_core::mjcf::to_mjcf(&ph, timestep, path);
+    let xml = sim_core::outputs::mjcf::to_mjcf(&ph, timestep, path);
     match &a.out {
         Some(out) => {
             write_file(out, &xml)?;

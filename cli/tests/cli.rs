@@ -454,7 +454,7 @@ fn evolve_gives_the_same_best_genome_with_one_and_two_threads() {
             }
         }
         let genome = std::fs::read_to_string(&out).unwrap();
-        let g = sim_core::genotype::Genotype::from_json(&genome).unwrap();
+        let g = sim_core::creature::genotype::Genotype::from_json(&genome).unwrap();
         assert_eq!(g.provenance.as_ref().unwrap()["seed"], 9);
         outs.push((
             r["history"].clone(),
@@ -546,7 +546,7 @@ fn mjcf_exports_the_developed_body() {
     assert_refused(&run(&["mjcf"]), "--creature");
 }
 
-fn evolve_json(args: &[&str]) -> (serde_json::Value, sim_core::genotype::Genotype) {
+fn evolve_json(args: &[&str]) -> (serde_json::Value, sim_core::creature::genotype::Genotype) {
     static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     let out = tmp(&format!("settings-evolved-{k}.json"));
@@ -556,7 +556,7 @@ fn evolve_json(args: &[&str]) -> (serde_json::Value, sim_core::genotype::Genotyp
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let g =
-        sim_core::genotype::Genotype::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        sim_core::creature::genotype::Genotype::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
     (r, g)
 }
 

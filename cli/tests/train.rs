@@ -1,6 +1,6 @@
 //! The `train` and `follow` commands: deterministic whatever `--threads`, the
 //! contract's fields, and bad paths and brains refused in one line.
-use sim_core::genotype::Genotype;
+use sim_core::creature::genotype::Genotype;
 use std::process::Command;
 
 fn bin() -> &'static str {

@@ -1,7 +1,7 @@
 //! Does a creature swim the same at dt 0.05 as at finer steps? Distance and mean
 //! kinetic energy under several world settings: `cargo run --release --example dt_transfer -- FILE`.
-use sim_core::genotype::Genotype;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::creature::genotype::Genotype;
+use sim_core::physics::world::{Swimmer, WorldSettings};
 fn main() {
     let path = std::env::args().nth(1).unwrap();
     let g = Genotype::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();

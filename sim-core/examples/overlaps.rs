@@ -1,8 +1,8 @@
 //! Which parts of a creature overlap at birth and after a swim:
 //! `cargo run --release --example overlaps -- FILE...`
-use sim_core::genotype::Genotype;
+use sim_core::creature::genotype::Genotype;
 use sim_core::physics::contact::overlap;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::physics::world::{Swimmer, WorldSettings};
 
 fn main() {
     for path in std::env::args().skip(1) {

@@ -1,7 +1,7 @@
 //! Measures how rapier's solver iterations (substeps) change cost, joint gap and swimming
 //! over 40 random creatures: `cargo run --release --example solver_iterations`.
-use sim_core::random::random_genotype;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::creature::random::random_genotype;
+use sim_core::physics::world::{Swimmer, WorldSettings};
 use std::time::Instant;
 fn main() {
     for iters in [1usize, 2, 4, 8] {

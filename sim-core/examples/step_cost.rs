@@ -1,7 +1,7 @@
 //! Where a step's time goes: the reference creature's cost per step with parts of
 //! the step switched off (`cargo run --release --example step_cost`).
-use sim_core::genotype::Genotype;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::creature::genotype::Genotype;
+use sim_core::physics::world::{Swimmer, WorldSettings};
 use std::time::Instant;
 
 fn main() {

@@ -1,28 +1,22 @@
 //! evoswim's simulation core: the paper's creatures, their water and their fitness.
 //!
 //! Pure Rust with no web dependency; it builds and tests natively and for wasm32.
-//! Modules follow the paper: `genotype` (section 3), `development` (Figure 3),
-//! `controller` (equation 1), `drag` (equations 2 to 9), `physics` and `world`
-//! (section 5),
-//! `fitness` (equation 10), `swim` (a straight-swimming run and its report).
-pub mod brain;
-pub mod controller;
-pub mod development;
-pub mod drag;
+//! The modules read as the model:
+//! - [`creature`]: the genotype (section 3), its development (Figure 3), the
+//!   controllers (equation 1), the brain (section 7.1), Table 1's ranges and
+//!   random creatures within them;
+//! - [`physics`]: the world of one creature (section 5), water drag (equations
+//!   2 to 9), mass and muscles, and the articulated-body engines;
+//! - [`tasks`]: swimming straight (equation 10's fitness) and following a path
+//!   (equation 11);
+//! - [`ga`]: the genetic algorithms of both stages, ask/tell;
+//! - [`outputs`]: the MuJoCo model of a body and the page's overlays;
+//! - [`error`] (one-line errors about untrusted input) and [`rng`] (seeded,
+//!   platform-independent random numbers).
+pub mod creature;
 pub mod error;
-pub mod exact;
-pub mod fitness;
-pub mod follow;
 pub mod ga;
-pub mod generation;
-pub mod genotype;
-pub mod inspect;
-pub mod mass;
-pub mod mjcf;
-pub mod path;
+pub mod outputs;
 pub mod physics;
-pub mod random;
-pub mod ranges;
 pub mod rng;
-pub mod swim;
-pub mod world;
+pub mod tasks;

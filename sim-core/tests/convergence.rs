@@ -6,10 +6,10 @@
 //! champions must also swim somewhere; parts must stay solid.
 use sim_core::ga::evaluation::{evaluate, EvalSettings};
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
-use sim_core::genotype::Genotype;
-use sim_core::random::random_genotype;
-use sim_core::swim::{swim, SwimReport, SwimSettings};
-use sim_core::world::{PhysicsSettings, REFERENCE_SUBSTEPS};
+use sim_core::creature::genotype::Genotype;
+use sim_core::creature::random::random_genotype;
+use sim_core::tasks::swim::{swim, SwimReport, SwimSettings};
+use sim_core::physics::world::{PhysicsSettings, REFERENCE_SUBSTEPS};
 
 fn run(g: &Genotype, steps: u32, physics: PhysicsSettings) -> SwimReport {
     let mut s = SwimSettings::new(steps, 0.05).unwrap();
@@ -86,7 +86,7 @@ fn random_creatures_converge_and_are_born_solid() {
     for seed in 0..12u64 {
         let g = random_genotype(seed);
         assert_eq!(
-            sim_core::development::develop(&g).overlap(),
+            sim_core::creature::development::develop(&g).overlap(),
             0.0,
             "random creature {seed} is born overlapping"
         );
@@ -172,12 +172,12 @@ fn the_papers_step_differs_from_the_reference() {
 /// The shipped follower at the default physics and at the reference, on its
 /// training path and on two it never saw (issue 7's target: progress >= 0.9 and a
 /// mean distance within a body length). Returns (default, reference).
-fn follows(path_name: &str) -> (sim_core::follow::FollowReport, sim_core::follow::FollowReport) {
-    use sim_core::follow::{follow, report_settings};
+fn follows(path_name: &str) -> (sim_core::tasks::follow::FollowReport, sim_core::tasks::follow::FollowReport) {
+    use sim_core::tasks::follow::{follow, report_settings};
     let g = shipped("s-curve-follower.json");
     let p = format!("{}/../public/paths/{path_name}.json", env!("CARGO_MANIFEST_DIR"));
     let path =
-        sim_core::path::Path::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        sim_core::tasks::path::Path::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap();
     let mut out = Vec::new();
     for physics in [PhysicsSettings::default(), reference()] {
         let (settings, place) = report_settings(&g, &path, None, &physics).unwrap();

@@ -80,10 +80,10 @@ fn floats_survive_json_bit_for_bit() {
 /// steps to the same bits: no hidden state shared between worlds.
 #[test]
 fn worlds_share_no_state() {
-    use sim_core::swim::{swim, SwimSettings};
+    use sim_core::tasks::swim::{swim, SwimSettings};
     let settings = SwimSettings::new(200, 0.05).unwrap();
-    let a = sim_core::random::random_genotype(11);
-    let b = sim_core::random::random_genotype(12);
+    let a = sim_core::creature::random::random_genotype(11);
+    let b = sim_core::creature::random::random_genotype(12);
     let first = swim(&a, &settings).to_json();
     let _ = swim(&b, &settings);
     let threads: Vec<_> = (0..2)

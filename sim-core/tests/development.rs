@@ -5,9 +5,9 @@ use common::*;
 use core::f32::consts::{FRAC_PI_2, PI};
 use glam::{Quat, Vec3};
 use proptest::prelude::*;
-use sim_core::development::develop;
-use sim_core::genotype::*;
-use sim_core::ranges::*;
+use sim_core::creature::development::develop;
+use sim_core::creature::genotype::*;
+use sim_core::creature::table1::*;
 
 fn close(a: Vec3, b: Vec3) -> bool {
     a.distance(b) < 1e-5
@@ -234,7 +234,7 @@ proptest! {
 
     #[test]
     fn genome_json_round_trips(seed in 0u64..1_000_000) {
-        let g = sim_core::random::random_genotype(seed);
+        let g = sim_core::creature::random::random_genotype(seed);
         let back = Genotype::from_json(&g.to_json()).unwrap();
         prop_assert_eq!(back, g);
     }
@@ -243,7 +243,7 @@ proptest! {
 #[test]
 fn random_genotypes_have_three_to_ten_parts() {
     for seed in 0..300 {
-        let g = sim_core::random::random_genotype(seed);
+        let g = sim_core::creature::random::random_genotype(seed);
         g.validate().unwrap();
         let n = develop(&g).parts.len();
         assert!(

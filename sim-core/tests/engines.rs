@@ -5,8 +5,8 @@
 //! bounds below are measured differences with margin.
 use glam::Vec3;
 use sim_core::physics::EngineKind;
-use sim_core::random::random_genotype;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::creature::random::random_genotype;
+use sim_core::physics::world::{Swimmer, WorldSettings};
 
 /// Both engines with the paper's integrator (rapier steps only so).
 fn world(engine: EngineKind, dt: f32) -> WorldSettings {

@@ -5,9 +5,9 @@
 //! blowing up, and writes back as version 1. The files under `refused/` (a
 //! future version, no version, another format) are refused with one line that
 //! names the field. The page's checker reads the same files (tests/web/fixtures.test.ts).
-use sim_core::development::develop;
-use sim_core::genotype::Genotype;
-use sim_core::swim::{swim, SwimSettings};
+use sim_core::creature::development::develop;
+use sim_core::creature::genotype::Genotype;
+use sim_core::tasks::swim::{swim, SwimSettings};
 use std::path::PathBuf;
 
 fn dir(name: &str) -> PathBuf {

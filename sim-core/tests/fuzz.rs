@@ -2,9 +2,9 @@
 //! error or a valid body that swims, never a panic. (Issue 6's fuzzing starts here;
 //! more cases: `npm run fuzz:nightly`, or PROPTEST_CASES=100000 cargo test --release --test fuzz.)
 use proptest::prelude::*;
-use sim_core::genotype::Genotype;
-use sim_core::path::Path;
-use sim_core::swim::{swim, SwimSettings};
+use sim_core::creature::genotype::Genotype;
+use sim_core::tasks::path::Path;
+use sim_core::tasks::swim::{swim, SwimSettings};
 
 /// Cases per property: 10,000 in CI, `PROPTEST_CASES` when set (the nightly
 /// script, `npm run fuzz:nightly`, asks for a million).
@@ -16,7 +16,7 @@ fn cases() -> u32 {
 }
 
 fn valid_genome_text(seed: u64) -> String {
-    sim_core::random::random_genotype(seed).to_json()
+    sim_core::creature::random::random_genotype(seed).to_json()
 }
 
 /// One mangling of a JSON text.

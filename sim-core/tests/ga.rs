@@ -1,13 +1,13 @@
 //! Stage 1's genetic algorithm: each operator on its own, the schedule's rates,
 //! elitism, determinism across threads and restarts, and that it improves.
-use sim_core::development::develop;
+use sim_core::creature::development::develop;
 use sim_core::ga::crossover::crossover;
 use sim_core::ga::evaluation::{cull_threshold, evaluate, EvalSettings, Evaluation, Outcome};
 use sim_core::ga::grafting::graft;
 use sim_core::ga::mutation::{mutate, MutationRates};
 use sim_core::ga::stage1::{breed_child, EvolveSettings, Origin, Stage1};
-use sim_core::genotype::{Genotype, NodeGene};
-use sim_core::random::random_genotype;
+use sim_core::creature::genotype::{Genotype, NodeGene};
+use sim_core::creature::random::random_genotype;
 use sim_core::rng::Rng;
 
 fn from_parents(child: &Genotype, a: &Genotype, b: &Genotype) -> bool {

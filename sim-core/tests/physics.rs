@@ -3,8 +3,8 @@
 mod common;
 use common::*;
 use glam::Vec3;
-use sim_core::random::random_genotype;
-use sim_core::world::{Swimmer, WorldSettings};
+use sim_core::creature::random::random_genotype;
+use sim_core::physics::world::{Swimmer, WorldSettings};
 
 fn settings(dt: f32) -> WorldSettings {
     WorldSettings {
@@ -61,8 +61,8 @@ fn pushed_capsule_slows_monotonically_and_never_reverses() {
 #[test]
 fn naive_explicit_drag_would_reverse_this_capsule() {
     // The case above needs the step limit: x = c|v|dt/m is well above 1 for it.
-    use sim_core::drag::{DragCoefficients, DragForm};
-    use sim_core::mass::capsule_mass;
+    use sim_core::physics::drag::{DragCoefficients, DragForm};
+    use sim_core::physics::mass::capsule_mass;
     let (m, _) = capsule_mass(0.1, 0.2, 1000.0);
     let c = DragCoefficients::new(0.1, 0.2, 1000.0, DragForm::Consistent);
     let v = Vec3::new(3.0, 0.0, 0.0);

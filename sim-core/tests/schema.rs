@@ -1,7 +1,7 @@
 //! The shipped JSON Schema states the same ranges as the Rust validation, and the
 //! shipped creatures validate.
-use sim_core::genotype::Genotype;
-use sim_core::ranges::*;
+use sim_core::creature::genotype::Genotype;
+use sim_core::creature::table1::*;
 
 fn schema() -> serde_json::Value {
     let text = std::fs::read_to_string(concat!(

@@ -2,14 +2,14 @@
 //! --settings`): Table 1's ranges as `GenerationRanges`, the GA's rates, the drag
 //! form and equation 11's k weights. Defaults are the paper's; bad values are
 //! refused with one line naming the field; changed values change the runs.
-use sim_core::development::develop;
-use sim_core::drag::DragForm;
+use sim_core::creature::development::develop;
+use sim_core::physics::drag::DragForm;
 use sim_core::ga::evaluation::evaluate;
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
 use sim_core::ga::stage2::{Stage2, TrainSettings};
-use sim_core::generation::GenerationRanges;
-use sim_core::genotype::Genotype;
-use sim_core::path::Path;
+use sim_core::creature::gene_ranges::GenerationRanges;
+use sim_core::creature::genotype::Genotype;
+use sim_core::tasks::path::Path;
 use sim_core::rng::Rng;
 use std::f32::consts::PI;
 
@@ -238,7 +238,7 @@ fn a_run_with_narrowed_ranges_only_makes_creatures_inside_them() {
     assert!(r.validate().is_ok());
     let mut rng = Rng::new(3);
     for _ in 0..200 {
-        check_inside(&sim_core::random::random_genotype_within(&mut rng, &r), &r);
+        check_inside(&sim_core::creature::random::random_genotype_within(&mut rng, &r), &r);
     }
     // A GA run: every individual of every generation, bred, mutated or random.
     let settings = EvolveSettings {
@@ -283,8 +283,8 @@ fn a_run_with_narrowed_ranges_only_makes_creatures_inside_them() {
 fn default_ranges_draw_the_same_creatures_as_before() {
     // `random_genotype` (Table 1) and `random_genotype_within` the defaults agree.
     for seed in 0..50 {
-        let a = sim_core::random::random_genotype(seed);
-        let b = sim_core::random::random_genotype_within(
+        let a = sim_core::creature::random::random_genotype(seed);
+        let b = sim_core::creature::random::random_genotype_within(
             &mut Rng::new(seed),
             &GenerationRanges::default(),
         );
@@ -297,14 +297,14 @@ fn default_ranges_draw_the_same_creatures_as_before() {
     ))
     .unwrap();
     let shipped = Genotype::from_json(&text).unwrap();
-    let again = sim_core::random::random_genotype(130);
+    let again = sim_core::creature::random::random_genotype(130);
     assert_eq!(again.nodes, shipped.nodes);
     assert_eq!(again.edges, shipped.edges);
 }
 
 #[test]
 fn the_printed_drag_form_swims_differently() {
-    let g = sim_core::random::random_genotype(130);
+    let g = sim_core::creature::random::random_genotype(130);
     let eval = |drag_form| {
         evaluate(
             &g,

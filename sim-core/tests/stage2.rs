@@ -1,9 +1,9 @@
 //! Stage 2: equation 12's groups, equation 13's checktime, following a path (the
 //! train and follow commands are tested with the command line, `cli/tests/train.rs`).
-use sim_core::follow::{follow, placement, FollowReport, FollowSettings, Group};
+use sim_core::tasks::follow::{follow, placement, FollowReport, FollowSettings, Group};
 use sim_core::ga::stage2::{checktime, Stage2, TrainSettings};
-use sim_core::genotype::Genotype;
-use sim_core::path::Path;
+use sim_core::creature::genotype::Genotype;
+use sim_core::tasks::path::Path;
 
 fn creature(name: &str) -> Genotype {
     let p = format!(
@@ -146,7 +146,7 @@ fn failure_scores_are_p_or_q_plus_the_mean() {
         check_until: 400,
         abort: true,
         stop_at_end: false,
-        k: sim_core::follow::K,
+        k: sim_core::tasks::follow::K,
         drag_form: Default::default(),
         physics: Default::default(),
     };
@@ -181,7 +181,7 @@ fn a_creature_makes_progress_along_a_path_straight_ahead() {
         check_until: 600,
         abort: false,
         stop_at_end: true,
-        k: sim_core::follow::K,
+        k: sim_core::tasks::follow::K,
         drag_form: Default::default(),
         physics: Default::default(),
     };
@@ -190,7 +190,7 @@ fn a_creature_makes_progress_along_a_path_straight_ahead() {
     assert!(r.mean_path_speed > 0.1, "{r:?}");
     assert!(r.mean_dmin < 3.0, "{r:?}");
     // Turned the other way it would not: the placement matters.
-    let back = sim_core::follow::Placement {
+    let back = sim_core::tasks::follow::Placement {
         rotation: (glam::Quat::from_rotation_y(std::f32::consts::PI)
             * glam::Quat::from_array(place.rotation))
         .to_array(),
@@ -227,7 +227,7 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
     assert!(g.brain.is_some());
     let path = Path::new(vec![glam::Vec3::ZERO, glam::Vec3::new(0.0, -15.0, 0.0)]).unwrap();
     let (settings, place) =
-        sim_core::follow::report_settings(&g, &path, None, &Default::default()).unwrap();
+        sim_core::tasks::follow::report_settings(&g, &path, None, &Default::default()).unwrap();
     let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
     assert!(r.progress > 0.9, "{r:?}");
     assert!(r.mean_dmin < r.body_length as f64, "{r:?}");
@@ -236,7 +236,7 @@ fn the_shipped_follower_follows_a_path_straight_ahead() {
 
 #[test]
 fn several_training_paths_combine_into_one_score() {
-    use sim_core::follow::combine;
+    use sim_core::tasks::follow::combine;
     let a = FollowReport {
         progress: 0.8,
         ..report(Group::Survivor, -10.0)

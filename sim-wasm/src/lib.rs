@@ -3,9 +3,9 @@
 //! Every function here converts arguments, calls one `sim-core` function and converts
 //! the result back; no simulation logic lives in this crate. `web/src/wasm.ts` is the
 //! only TypeScript module that imports the generated package.
-use sim_core::genotype::Genotype;
-use sim_core::swim::{swim, SwimSettings};
-use sim_core::world::{PhysicsSettings, Swimmer as CoreSwimmer, WorldSettings};
+use sim_core::creature::genotype::Genotype;
+use sim_core::tasks::swim::{swim, SwimSettings};
+use sim_core::physics::world::{PhysicsSettings, Swimmer as CoreSwimmer, WorldSettings};
 use wasm_bindgen::prelude::*;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -43,7 +43,7 @@ pub fn swim_json(
     let heading = settings.world.heading;
     settings.world = WorldSettings {
         heading,
-        ..physics(physics_json)?.world(dt, sim_core::drag::DragForm::Consistent)
+        ..physics(physics_json)?.world(dt, sim_core::physics::drag::DragForm::Consistent)
     };
     Ok(swim(&genotype, &settings).to_json())
 }
@@ -57,7 +57,7 @@ pub fn default_physics_json() -> String {
 /// A random valid creature within Table 1, as genome JSON (the same as `evoswim random`).
 #[wasm_bindgen]
 pub fn random_genome_json(seed: u64) -> String {
-    sim_core::random::random_genotype(seed).to_json()
+    sim_core::creature::random::random_genotype(seed).to_json()
 }
 
 /// Validates genome JSON; returns the normalised JSON or throws a one-line error.
@@ -137,12 +137,12 @@ impl Swimmer {
     /// The run so far as `evoswim swim` reports it (distance and fitness in f64),
     /// the same JSON as the CLI after as many steps.
     pub fn report_json(&self) -> String {
-        sim_core::swim::report(&self.0).to_json()
+        sim_core::tasks::swim::report(&self.0).to_json()
     }
 
-    /// What the last step applied, in one buffer (`sim_core::inspect`): per part the
+    /// What the last step applied, in one buffer (`sim_core::outputs::inspect`): per part the
     /// drag force and torque (world axes), per DOF the joint's anchor and axis, the
-    /// motor's target and actual angle. The layout is in `sim_core::inspect`'s doc.
+    /// motor's target and actual angle. The layout is in `sim_core::outputs::inspect`'s doc.
     pub fn overlay(&self) -> Vec<f32> {
         self.0.overlay()
     }
@@ -167,11 +167,11 @@ pub fn evaluate_json(
     heading_window: Option<f32>,
 ) -> Result<String, JsError> {
     let genotype = Genotype::from_json(genome_json).map_err(err)?;
-    sim_core::swim::check_steps(steps).map_err(err)?;
-    sim_core::world::check_dt(dt).map_err(err)?;
+    sim_core::tasks::swim::check_steps(steps).map_err(err)?;
+    sim_core::physics::world::check_dt(dt).map_err(err)?;
     let drag_form = settings_ui::drag_form(drag_form.as_deref()).map_err(err)?;
-    let heading_window = heading_window.unwrap_or(sim_core::fitness::HEADING_WINDOW);
-    sim_core::fitness::Heading::check(heading_window).map_err(err)?;
+    let heading_window = heading_window.unwrap_or(sim_core::tasks::fitness::HEADING_WINDOW);
+    sim_core::tasks::fitness::Heading::check(heading_window).map_err(err)?;
     let e = evaluate(
         &genotype,
         &EvalSettings {
@@ -253,9 +253,9 @@ impl Evolution {
     }
 }
 
-use sim_core::follow::{follow, FollowReport};
+use sim_core::tasks::follow::{follow, FollowReport};
 use sim_core::ga::stage2::{Stage2, TrainSettings};
-use sim_core::path::Path;
+use sim_core::tasks::path::Path;
 
 /// `evoswim follow` through the wasm build: the same JSON fields as the native
 /// command's report (`FollowReport`), for `npm run follow:wasm`.
@@ -270,9 +270,9 @@ pub fn follow_json(
     let path = Path::from_json(path_json).map_err(err)?;
     let physics = physics(physics_json)?;
     let (settings, place) =
-        sim_core::follow::report_settings(&g, &path, steps, &physics).map_err(err)?;
+        sim_core::tasks::follow::report_settings(&g, &path, steps, &physics).map_err(err)?;
     let r = follow(&g, g.brain.as_ref(), &path, &place, &settings, &mut ());
-    Ok(sim_core::follow::report_json(
+    Ok(sim_core::tasks::follow::report_json(
         &r, &g, &path, &place, &settings,
     ))
 }
@@ -385,7 +385,7 @@ run_methods!(
 /// `Training.context_json()`, and the weights. Returns the report JSON.
 #[wasm_bindgen]
 pub fn evaluate_brain(context_json: &str, weights: &[f32]) -> Result<String, JsError> {
-    let ctx: sim_core::follow::EvalContext =
+    let ctx: sim_core::tasks::follow::EvalContext =
         sim_core::error::parse_json(context_json).map_err(err)?;
     let r: FollowReport = ctx.evaluate(weights).map_err(err)?;
     Ok(serde_json::to_string(&r).expect("serialises"))
@@ -395,15 +395,15 @@ pub fn evaluate_brain(context_json: &str, weights: &[f32]) -> Result<String, JsE
 /// from `Training.context_json()` (the context parsed and its paths made once):
 /// `evaluate` gives what `evaluate_brain` gives for the same context. Call `free()`.
 #[wasm_bindgen]
-pub struct BrainEvaluator(sim_core::follow::BrainEvaluator);
+pub struct BrainEvaluator(sim_core::tasks::follow::BrainEvaluator);
 
 #[wasm_bindgen]
 impl BrainEvaluator {
     #[wasm_bindgen(constructor)]
     pub fn new(context_json: &str) -> Result<BrainEvaluator, JsError> {
-        let ctx: sim_core::follow::EvalContext =
+        let ctx: sim_core::tasks::follow::EvalContext =
             sim_core::error::parse_json(context_json).map_err(err)?;
-        sim_core::follow::BrainEvaluator::new(&ctx)
+        sim_core::tasks::follow::BrainEvaluator::new(&ctx)
             .map(BrainEvaluator)
             .map_err(err)
     }
@@ -417,7 +417,7 @@ impl BrainEvaluator {
 
 /// A creature with its brain swimming a path, for drawing. Call `free()`.
 #[wasm_bindgen]
-pub struct Follower(sim_core::follow::Follower);
+pub struct Follower(sim_core::tasks::follow::Follower);
 
 #[wasm_bindgen]
 impl Follower {
@@ -425,7 +425,7 @@ impl Follower {
     pub fn new(genome_json: &str, path_json: &str) -> Result<Follower, JsError> {
         let g = Genotype::from_json(genome_json).map_err(err)?;
         let path = Path::from_json(path_json).map_err(err)?;
-        Ok(Follower(sim_core::follow::Follower::new(&g, path)))
+        Ok(Follower(sim_core::tasks::follow::Follower::new(&g, path)))
     }
 
     /// Advances `n` steps; false once blown up.
@@ -487,7 +487,7 @@ impl Follower {
 /// The settings panel's needs: the paper's settings, their validation, and a
 /// creature swimming (or following a path) in water of either drag form.
 mod settings_ui {
-    use sim_core::drag::DragForm;
+    use sim_core::physics::drag::DragForm;
     use sim_core::error::InputError;
 
     /// `"consistent"` (or none) or `"printed"`.
@@ -546,11 +546,11 @@ impl Swimmer {
         heading_window: Option<f32>,
     ) -> Result<Swimmer, JsError> {
         let genotype = Genotype::from_json(genome_json).map_err(err)?;
-        sim_core::world::check_dt(dt).map_err(err)?;
+        sim_core::physics::world::check_dt(dt).map_err(err)?;
         let form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
         let mut settings = physics(physics_json)?.world(dt, form);
         if let Some(w) = heading_window {
-            sim_core::fitness::Heading::check(w).map_err(err)?;
+            sim_core::tasks::fitness::Heading::check(w).map_err(err)?;
             settings.heading.window = w;
         }
         Ok(Swimmer(CoreSwimmer::new(&genotype, &settings)))
@@ -558,7 +558,7 @@ impl Swimmer {
 
     /// Physics steps per step so far (their mean, where adaptive).
     pub fn substeps(&self) -> f64 {
-        sim_core::swim::mean_substeps(&self.0)
+        sim_core::tasks::swim::mean_substeps(&self.0)
     }
 }
 
@@ -575,7 +575,7 @@ impl Follower {
         let path = Path::from_json(path_json).map_err(err)?;
         let form = settings_ui::drag_form(Some(drag_form)).map_err(err)?;
         let physics = physics(physics_json)?;
-        Ok(Follower(sim_core::follow::Follower::in_world(
+        Ok(Follower(sim_core::tasks::follow::Follower::in_world(
             &g, path, form, &physics,
         )))
     }

@@ -106,7 +106,7 @@ describe('the path editor model', () => {
     const schema = JSON.parse(readFileSync(new URL('public/schema/path.schema.json', root), 'utf8'));
     const item = schema.properties.points.items.items;
     expect([item.minimum, item.maximum]).toEqual([-MAX_COORD, MAX_COORD]);
-    const core = readFileSync(new URL('sim-core/src/path.rs', root), 'utf8');
+    const core = readFileSync(new URL('sim-core/src/tasks/path.rs', root), 'utf8');
     expect(schema.properties.points.maxItems).toBe(MAX_POINTS);
     expect(() => parsePath(JSON.stringify({ format: 'evoswim-path', version: 1, points: Array(MAX_POINTS + 1).fill([0, 0, 0]) }))).toThrow(/^path: 10001 points; at most 10000$/);
     expect(MAX_COORD).toBe(10_000);

@@ -3,8 +3,8 @@
 //! second parent's after it. Edges travel with the node they leave; an edge that
 //! points past the child's last node is pointed at a random existing node.
 use crate::ga::graph::prune;
-use crate::genotype::Genotype;
-use crate::ranges::MAX_NODES;
+use crate::creature::genotype::Genotype;
+use crate::creature::table1::MAX_NODES;
 use crate::rng::Rng;
 
 pub fn crossover(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {

@@ -8,9 +8,9 @@
 //! scaled to a quarter run, and a creature below a fifth of that at the quarter mark
 //! is stopped: threshold = 0.25 * 0.2 * f_least. Only when f_least > 0: a fifth of a
 //! negative fitness lies above it, which would cull better creatures than the least.
-use crate::drag::DragForm;
-use crate::genotype::Genotype;
-use crate::world::{PhysicsSettings, Swimmer, WorldSettings};
+use crate::physics::drag::DragForm;
+use crate::creature::genotype::Genotype;
+use crate::physics::world::{PhysicsSettings, Swimmer, WorldSettings};
 use serde::{Deserialize, Serialize};
 
 /// How an evaluation ended.
@@ -70,7 +70,7 @@ pub struct EvalSettings {
     /// The physics (missing in JSON: the converged default).
     #[serde(default)]
     pub physics: PhysicsSettings,
-    /// Equation 10's heading window (s; `crate::fitness`; 0 as printed).
+    /// Equation 10's heading window (s; `crate::tasks::fitness`; 0 as printed).
     #[serde(default = "default_heading_window")]
     pub heading_window: f32,
 }
@@ -79,22 +79,22 @@ impl Default for EvalSettings {
     fn default() -> Self {
         EvalSettings {
             steps: 500,
-            dt: crate::world::DT,
+            dt: crate::physics::world::DT,
             drag_form: DragForm::default(),
             physics: PhysicsSettings::default(),
-            heading_window: crate::fitness::HEADING_WINDOW,
+            heading_window: crate::tasks::fitness::HEADING_WINDOW,
         }
     }
 }
 
 fn default_heading_window() -> f32 {
-    crate::fitness::HEADING_WINDOW
+    crate::tasks::fitness::HEADING_WINDOW
 }
 
 impl EvalSettings {
     pub fn world(&self) -> WorldSettings {
         WorldSettings {
-            heading: crate::fitness::Heading {
+            heading: crate::tasks::fitness::Heading {
                 window: self.heading_window,
             },
             ..self.physics.world(self.dt, self.drag_form)

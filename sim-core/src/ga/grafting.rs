@@ -3,10 +3,10 @@
 //! second parent's nodes reachable from there are appended, with their edges, and
 //! nodes of the first parent that are no longer connected are dropped.
 use crate::ga::graph::{prune, reachable};
-use crate::generation::GenerationRanges;
-use crate::genotype::Genotype;
-use crate::random::random_edge;
-use crate::ranges::{MAX_EDGES, MAX_NODES};
+use crate::creature::gene_ranges::GenerationRanges;
+use crate::creature::genotype::Genotype;
+use crate::creature::random::random_edge;
+use crate::creature::table1::{MAX_EDGES, MAX_NODES};
 use crate::rng::Rng;
 
 pub fn graft(a: &Genotype, b: &Genotype, rng: &mut Rng) -> Genotype {

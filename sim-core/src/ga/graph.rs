@@ -1,7 +1,7 @@
 //! Graph housekeeping shared by the operators: dropping nodes the root cannot reach,
 //! and keeping a genotype within the graph bounds.
-use crate::genotype::Genotype;
-use crate::ranges::{MAX_EDGES, MAX_NODES};
+use crate::creature::genotype::Genotype;
+use crate::creature::table1::{MAX_EDGES, MAX_NODES};
 
 /// Nodes reachable from `start` along edges, `start` included, in index order.
 pub fn reachable(g: &Genotype, start: usize) -> Vec<usize> {

@@ -4,7 +4,7 @@
 //! controllers) and [`stage2::Stage2`] (brains) propose a population (`ask`),
 //! evaluation happens elsewhere (a rayon pool in the `evoswim` command line, Web
 //! Workers in the browser), and fitness comes back (`tell`). The genome is
-//! `crate::genotype`; each operator lives in its own module and takes the RNG it
+//! `crate::creature::genotype`; each operator lives in its own module and takes the RNG it
 //! uses; every child's RNG is seeded from (run seed, generation, index), so the
 //! number of threads or workers never changes a result.
 pub mod crossover;
@@ -41,8 +41,8 @@ pub fn check_run(
             format!("{generations} is out of range [1, 100000]"),
         ));
     }
-    crate::swim::check_steps(steps)?;
-    crate::world::check_dt(dt)
+    crate::tasks::swim::check_steps(steps)?;
+    crate::physics::world::check_dt(dt)
 }
 
 /// Puts told results into a generation's slots (any order, any batches), counting

@@ -6,10 +6,10 @@
 //! run's `GenerationRanges` (Table 1's by default).
 use crate::error::{check_range, InputError};
 use crate::ga::graph::prune;
-use crate::generation::GenerationRanges;
-use crate::genotype::Genotype;
-use crate::random::{random_dof, random_edge, random_node};
-use crate::ranges::*;
+use crate::creature::gene_ranges::GenerationRanges;
+use crate::creature::genotype::Genotype;
+use crate::creature::random::{random_dof, random_edge, random_node};
+use crate::creature::table1::*;
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 

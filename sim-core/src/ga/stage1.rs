@@ -12,19 +12,19 @@
 //! The four breeding rates are relative weights: each child's way of being made is
 //! drawn with probability rate / (sum of the four), so they need not add up to 1
 //! (the paper's 30/30/30/10 do). Each lies in [0, 1]; their sum must be above 0.
-use crate::development::develop;
-use crate::drag::DragForm;
+use crate::creature::development::develop;
+use crate::physics::drag::DragForm;
 use crate::error::InputError;
 use crate::ga::crossover::crossover;
 use crate::ga::evaluation::{cull_threshold, EvalSettings, Evaluation};
 use crate::ga::grafting::graft_within;
 use crate::ga::mutation::{mutate_within, MutationRates};
 use crate::ga::selection::{roulette, roulette_weights, tournament};
-use crate::generation::GenerationRanges;
-use crate::genotype::Genotype;
-use crate::random::random_genotype_within;
+use crate::creature::gene_ranges::GenerationRanges;
+use crate::creature::genotype::Genotype;
+use crate::creature::random::random_genotype_within;
 use crate::rng::{derive_seed, Rng};
-use crate::world::PhysicsSettings;
+use crate::physics::world::PhysicsSettings;
 use serde::{Deserialize, Serialize};
 
 /// Everything that defines a run: the same settings give the same run. Fields
@@ -53,9 +53,9 @@ pub struct EvolveSettings {
     pub ranges: GenerationRanges,
     /// The hemisphere torque of equations 6 to 8 the evaluations use.
     pub drag_form: DragForm,
-    /// The physics the evaluations use (`crate::world::PhysicsSettings`).
+    /// The physics the evaluations use (`crate::physics::world::PhysicsSettings`).
     pub physics: PhysicsSettings,
-    /// Equation 10's heading window (s; `crate::fitness`; 0 as printed).
+    /// Equation 10's heading window (s; `crate::tasks::fitness`; 0 as printed).
     pub heading_window: f32,
 }
 
@@ -79,7 +79,7 @@ impl Default for EvolveSettings {
             ranges: GenerationRanges::default(),
             drag_form: DragForm::Consistent,
             physics: PhysicsSettings::default(),
-            heading_window: crate::fitness::HEADING_WINDOW,
+            heading_window: crate::tasks::fitness::HEADING_WINDOW,
         }
     }
 }
@@ -107,7 +107,7 @@ impl EvolveSettings {
         self.mutation.validate()?;
         self.ranges.validate()?;
         self.physics.validate()?;
-        crate::fitness::Heading::check(self.heading_window)?;
+        crate::tasks::fitness::Heading::check(self.heading_window)?;
         Ok(())
     }
 

@@ -12,19 +12,19 @@
 //! survivors, then heading failures, then blow-ups. Checktime (equation 13):
 //! `t_c(g + 1) = zeta ((1 - alpha) S_g / P + alpha)`, zeta the full run, S_g the
 //! survivors of generation g, P the population; alpha is not given in the paper: 0.3.
-use crate::brain::{chromosome_length, inputs, BrainGene, MAX_WEIGHT};
-use crate::development::develop;
-use crate::drag::DragForm;
+use crate::creature::brain::{chromosome_length, inputs, BrainGene, MAX_WEIGHT};
+use crate::creature::development::develop;
+use crate::physics::drag::DragForm;
 use crate::error::{check_range, InputError};
-use crate::follow::{
+use crate::tasks::follow::{
     placement_in, BrainEvaluator, EvalContext, FollowReport, FollowSettings, Group, Placement,
 };
 use crate::ga::selection::{roulette, tournament};
 use crate::ga::vector::{crossover_points, mutate_weights};
-use crate::genotype::Genotype;
-use crate::path::Path;
+use crate::creature::genotype::Genotype;
+use crate::tasks::path::Path;
 use crate::rng::{derive_seed, Rng};
-use crate::world::PhysicsSettings;
+use crate::physics::world::PhysicsSettings;
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,7 +59,7 @@ pub struct TrainSettings {
     pub k3: f64,
     /// The hemisphere torque of equations 6 to 8 the runs use.
     pub drag_form: DragForm,
-    /// The physics the runs use (`crate::world::PhysicsSettings`).
+    /// The physics the runs use (`crate::physics::world::PhysicsSettings`).
     pub physics: PhysicsSettings,
 }
 
@@ -73,7 +73,7 @@ impl Default for TrainSettings {
             dt: 0.05,
             hidden_factor: 1.0,
             alpha: 0.3,
-            heading_limit_body_lengths: crate::follow::HEADING_LIMIT_BODY_LENGTHS,
+            heading_limit_body_lengths: crate::tasks::follow::HEADING_LIMIT_BODY_LENGTHS,
             elite_fraction: 0.2,
             copy_rate: 0.3,
             crossover_rate: 0.6,
@@ -83,9 +83,9 @@ impl Default for TrainSettings {
             mutation_count: 3.0,
             mutation_sigma: 0.3,
             init_sigma: 0.3,
-            k1: crate::follow::K1,
-            k2: crate::follow::K2,
-            k3: crate::follow::K3,
+            k1: crate::tasks::follow::K1,
+            k2: crate::tasks::follow::K2,
+            k3: crate::tasks::follow::K3,
             drag_form: DragForm::Consistent,
             physics: PhysicsSettings::default(),
         }

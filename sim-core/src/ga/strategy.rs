@@ -9,11 +9,11 @@
 //! is written once against this trait; each stage says only what differs.
 
 use crate::error::InputError;
-use crate::follow::{FollowReport, ScoredReport};
+use crate::tasks::follow::{FollowReport, ScoredReport};
 use crate::ga::evaluation::{evaluate, Evaluation, Scored};
 use crate::ga::stage1::{GenerationStats, Stage1};
 use crate::ga::stage2::{Stage2, TrainStats};
-use crate::genotype::Genotype;
+use crate::creature::genotype::Genotype;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 

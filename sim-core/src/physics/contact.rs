@@ -22,7 +22,7 @@ use glam::{Quat, Vec3};
 /// Time constant of a contact's spring (s).
 pub const CONTACT_TIME: f32 = 0.0025;
 /// The share of its radius a part may move in one adaptive physics step, so that
-/// no contact is stepped over (`crate::world`).
+/// no contact is stepped over (`crate::physics::world`).
 pub const STEP_SHARE: f32 = 0.05;
 /// Overlap (m) over which the contact's damper grows from nothing to full.
 pub const RAMP_DEPTH: f32 = 0.005;
@@ -157,7 +157,7 @@ pub const NEAR_KIN: usize = 4;
 /// point of their parent overlap there whatever their angles, and so does a child
 /// hung near that point with its aunt), so pushing them apart would only fight the
 /// joints; they are treated as joined;
-/// bodies are no longer born so (`crate::development::Phenotype::overlap`), but
+/// bodies are no longer born so (`crate::creature::development::Phenotype::overlap`), but
 /// older files load and swim. Stiffness and damping from the pair's reduced mass
 /// (see the module doc).
 pub fn pairs(parents: &[Option<usize>], masses: &[f32], first: &[Capsule]) -> Vec<Pair> {

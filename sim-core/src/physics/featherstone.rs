@@ -5,7 +5,7 @@
 //!
 //! The root link is free (6 DOF); every other link turns on one hinge about an axis
 //! fixed in its parent's joint frame. A joint of k DOF is k hinge links, the first
-//! k - 1 of them small virtual links at the joint centre (see `crate::world`).
+//! k - 1 of them small virtual links at the joint centre (see `crate::physics::world`).
 //!
 //! One step of `dt` is semi-implicit (symplectic) Euler, as ODE's and rapier's:
 //! the accelerations from the ABA, then `q' += q'' dt`, then `q += q' dt`. Each
@@ -20,7 +20,7 @@
 //! (see `LIMIT_STIFFNESS`), so it ends the step on the limit and the stop's torque
 //! acts on parent and child alike (momentum is kept, as by any joint torque).
 use super::spatial::{Inertia, Spatial};
-use crate::exact::{from_scaled_axis, normalize};
+use crate::physics::exact::{from_scaled_axis, normalize};
 use glam::{Mat3, Quat, Vec3};
 
 /// Stiffness of a joint limit's implicit spring, in units of the joint's
@@ -713,7 +713,7 @@ mod tests {
     fn a_motor_keeps_the_momentum_of_a_free_body_to_first_order() {
         // The motor's torque is internal. Semi-implicit Euler in reduced coordinates
         // keeps momentum only to first order in dt (the world restores it after each
-        // step, see `crate::world`), so the error shrinks with the step.
+        // step, see `crate::physics::world`), so the error shrinks with the step.
         let drift = |dt: f32| {
             let mut a = Articulation::new(damped(3, 1.0), Vec3::ZERO, Quat::IDENTITY);
             for i in 1..3 {

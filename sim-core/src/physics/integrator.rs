@@ -9,7 +9,7 @@
 //! the error, and a step size chosen from it, as Sims integrated with
 //! Runge-Kutta-Fehlberg. Every force is explicit (motors, drag, joint limits,
 //! contacts): each is bounded by the muscle time constant or by its own stiffness
-//! (see `crate::mass`), and the controller shrinks the step wherever the body
+//! (see `crate::physics::mass`), and the controller shrinks the step wherever the body
 //! stiffens. The choices depend only on the state, in plain `f32` arithmetic, so
 //! they are the same natively and in wasm.
 //!
@@ -56,7 +56,7 @@ pub enum Integrator {
     Fixed,
     /// The paper's: one semi-implicit Euler step per `substeps`-th of `dt`, the
     /// motors as implicit springs and the drag bounded so that it cannot overshoot
-    /// (`physics::featherstone::Articulation::step`, `crate::drag::limited_drag`).
+    /// (`physics::featherstone::Articulation::step`, `crate::physics::drag::limited_drag`).
     /// Kept for comparison: it does not converge (docs/model.md).
     Paper,
 }

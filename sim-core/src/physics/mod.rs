@@ -1,4 +1,8 @@
-//! The articulated body's mechanics behind one interface, with two engines:
+//! The physics and the water: the world of one creature ([`world`]: an
+//! articulated body, zero gravity, [`drag`] on every capsule, muscles), each
+//! capsule's mass and each muscle's strength ([`mass`]), square roots identical
+//! on every target ([`exact`]); and, in this module, the articulated body's
+//! mechanics behind one interface, with two engines:
 //!
 //! - [`EngineKind::Featherstone`] (the default): our own articulated-body algorithm
 //!   in reduced coordinates ([`featherstone`]), O(links) a step.
@@ -12,13 +16,17 @@
 //! between the hinges of one joint, and one hinge per joint DOF. Bodies are indexed
 //! parts first, then virtual links; hinges in joint order, then DOF order.
 pub mod contact;
+pub mod drag;
+pub mod exact;
 pub mod featherstone;
 pub mod integrator;
+pub mod mass;
 #[cfg(feature = "rapier")]
 pub mod rapier;
 pub mod spatial;
+pub mod world;
 
-use crate::development::Phenotype;
+use crate::creature::development::Phenotype;
 use featherstone::{Articulation, LinkSpec, LinkState};
 use glam::{Quat, Vec3};
 
@@ -87,7 +95,7 @@ pub struct Skeleton {
 
 impl Skeleton {
     /// Parts, then a virtual link of `virtual_link_mass` of the child's mass between
-    /// each two hinges of one joint (see `crate::world`).
+    /// each two hinges of one joint (see `crate::physics::world`).
     pub fn new(
         phenotype: &Phenotype,
         virtual_link_mass: f32,

@@ -1,6 +1,6 @@
 //! Hand-made genotypes shared by the integration tests.
 #![allow(dead_code)]
-use sim_core::genotype::*;
+use sim_core::creature::genotype::*;
 
 pub fn controller(points: &[f32]) -> ControllerGene {
     ControllerGene {

@@ -17,24 +17,24 @@
 //! Bogacki-Shampine steps. The controllers' targets (equation 1) are followed under
 //! the step, evaluated at each stage's own time, not held over the step: equation 1
 //! is a function of continuous time, and a target held for 0.05 s would make every
-//! step a jerk. Each evaluation: the PD motors' torques (`crate::mass`, bounded by
+//! step a jerk. Each evaluation: the PD motors' torques (`crate::physics::mass`, bounded by
 //! the muscle), the joint limits' and contacts' springs, and the drag (equations 2
-//! to 9, [`crate::drag`]) on every capsule, all explicit; then the ABA's
+//! to 9, [`crate::physics::drag`]) on every capsule, all explicit; then the ABA's
 //! accelerations. After each physics step the world enforces the momentum laws (see
 //! `conserve_momentum`). A part faster than 1000 m/s, or any non-finite value, ends
 //! the run as blown up.
-use crate::controller::{control_signal, target_angle};
-use crate::development::{develop_with, Phenotype};
-use crate::drag::{limited_drag, DragCoefficients, DragForm};
+use crate::creature::controller::{control_signal, target_angle};
+use crate::creature::development::{develop_with, Phenotype};
+use crate::physics::drag::{limited_drag, DragCoefficients, DragForm};
 use crate::error::{check_range, InputError};
-use crate::fitness::{Heading, StraightFitness};
-use crate::genotype::Genotype;
-use crate::mass::Muscle;
+use crate::tasks::fitness::{Heading, StraightFitness};
+use crate::creature::genotype::Genotype;
+use crate::physics::mass::Muscle;
 use crate::physics::contact::{self, Capsule, Pair};
 use crate::physics::featherstone::{BodyRate, BodyState};
 use crate::physics::integrator::{self, Integrator, Stages, BOGACKI_SHAMPINE};
 use crate::physics::{Engine, EngineKind, Skeleton};
-use crate::ranges::{BLOW_UP_SPEED, WATER_DENSITY};
+use crate::creature::table1::{BLOW_UP_SPEED, WATER_DENSITY};
 use glam::{Quat, Vec3};
 
 /// Mass of a virtual link between two hinges of one joint, as a fraction of the child's.
@@ -58,7 +58,7 @@ pub struct WorldSettings {
     pub substeps: u32,
     /// The adaptive steps' tolerance (`integrator::TOLERANCE`).
     pub tolerance: f32,
-    /// The muscles behind the PD motors (`crate::mass`).
+    /// The muscles behind the PD motors (`crate::physics::mass`).
     pub muscle: Muscle,
     /// Which engine steps the articulated body (see `crate::physics`).
     pub engine: EngineKind,
@@ -68,7 +68,7 @@ pub struct WorldSettings {
     /// and drag are implicit or step-limited, so it stays stable at dt 0.05.
     pub solver_iterations: usize,
     pub drag_form: DragForm,
-    /// Equation 10's heading u(t - 1) (see `crate::fitness`).
+    /// Equation 10's heading u(t - 1) (see `crate::tasks::fitness`).
     pub heading: Heading,
     /// Water on or off (off: a creature in vacuum, for tests of momentum).
     pub water: bool,
@@ -197,7 +197,7 @@ pub fn check_substeps(k: u32) -> Result<(), InputError> {
     Ok(())
 }
 
-/// The brain's hold on the controllers for one cycle (see `crate::brain`): per DOF
+/// The brain's hold on the controllers for one cycle (see `crate::creature::brain`): per DOF
 /// (in body-part order, then DOF order) a scale and a shift in cycles, and the
 /// cycle duration D.
 #[derive(Clone, Debug, PartialEq)]
@@ -236,7 +236,7 @@ pub(crate) struct Motor {
 }
 
 /// A hinge's joint limit as a spring (the explicit integrators): stiffness and
-/// damping from the joint's effective inertia (`crate::mass::Muscle::limit_gains`).
+/// damping from the joint's effective inertia (`crate::physics::mass::Muscle::limit_gains`).
 #[derive(Clone, Copy)]
 struct Stop {
     min: f32,
@@ -288,7 +288,7 @@ pub struct Swimmer {
     /// The pairs of parts that may touch (none when contacts are off).
     pairs: Vec<Pair>,
     /// Per motor, the target angle (equation 1 mapped onto its limits) it aimed
-    /// for in the last step; read by `crate::inspect`.
+    /// for in the last step; read by `crate::outputs::inspect`.
     pub(crate) targets: Vec<f32>,
     /// Per body part, the drag force and torque applied in the last step (world).
     pub(crate) drags: Vec<(Vec3, Vec3)>,
@@ -789,7 +789,7 @@ impl Swimmer {
         } = self;
         let fb = engine.featherstone_mut();
         // The motors' and stops' torques, their quickness kept as the inertia they
-        // move changes with the pose (`crate::mass::Muscle`): gains times D / D0.
+        // move changes with the pose (`crate::physics::mass::Muscle`): gains times D / D0.
         let mut torque = |link: usize, q: f32, qd: f32, d: f32| -> f32 {
             let Some(h) = hinge_of_link[link] else {
                 return 0.0;
@@ -927,14 +927,14 @@ impl Swimmer {
         }
         let speed = |i: usize| {
             let (st, p) = (self.engine.state(i), &self.phenotype.parts[i]);
-            crate::exact::length(st.linvel)
-                + crate::exact::length(st.angvel) * (0.5 * p.length + p.radius)
+            crate::physics::exact::length(st.linvel)
+                + crate::physics::exact::length(st.angvel) * (0.5 * p.length + p.radius)
         };
         let c = self.capsules();
         for pair in &self.pairs {
             let (a, b) = (&c[pair.a], &c[pair.b]);
             let (x, y) = contact::closest_points(a.p, a.q, b.p, b.q);
-            let gap = (crate::exact::length(x - y) - a.radius - b.radius).max(0.0);
+            let gap = (crate::physics::exact::length(x - y) - a.radius - b.radius).max(0.0);
             let closing = speed(pair.a) + speed(pair.b);
             if closing > 0.0 {
                 let room = gap + contact::STEP_SHARE * a.radius.min(b.radius);
@@ -1100,7 +1100,7 @@ impl Swimmer {
                     "body part {i} has a non-finite position or velocity"
                 ));
             }
-            let speed = crate::exact::length(v);
+            let speed = crate::physics::exact::length(v);
             if speed > BLOW_UP_SPEED {
                 return Some(format!(
                     "body part {i} moves at {speed:.0} m/s, over {BLOW_UP_SPEED} m/s"

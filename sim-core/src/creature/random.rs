@@ -1,9 +1,9 @@
 //! Random creatures within Table 1 (or narrower `GenerationRanges`): the first
 //! generation of stage 1, the GA's newcomers, and `evoswim random`.
-use crate::development::develop;
-use crate::generation::GenerationRanges;
-use crate::genotype::*;
-use crate::ranges::*;
+use crate::creature::development::develop;
+use crate::creature::gene_ranges::GenerationRanges;
+use crate::creature::genotype::*;
+use crate::creature::table1::*;
 use crate::rng::Rng;
 
 /// A random controller gene: 2 to 6 control points (Table 1) in [-1, 1].

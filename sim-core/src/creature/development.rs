@@ -12,9 +12,9 @@
 //! (d) about its own z axis by delta. So the child's neutral orientation relative to
 //! its parent is Rz(theta) Ry(phi) Rz(delta). With phi = 0 the child continues
 //! straight on; with phi = pi/2 it sticks out sideways.
-use crate::genotype::Genotype;
-use crate::mass::{capsule_mass, MotorGains, Muscle};
-use crate::ranges::{BODY_DENSITY, LENGTH, MAX_PARTS, RADIUS};
+use crate::creature::genotype::Genotype;
+use crate::physics::mass::{capsule_mass, MotorGains, Muscle};
+use crate::creature::table1::{BODY_DENSITY, LENGTH, MAX_PARTS, RADIUS};
 use glam::{Quat, Vec3};
 use std::collections::VecDeque;
 
@@ -286,9 +286,9 @@ pub fn develop_with(g: &Genotype, muscle: &Muscle) -> Phenotype {
 
 /// Every DOF's motor from the muscle and the joint's effective inertia: how the
 /// free-floating body, at rest in this pose, answers a torque on that joint alone
-/// (`1 / (M^-1)_ii`; see `crate::mass::Muscle`).
+/// (`1 / (M^-1)_ii`; see `crate::physics::mass::Muscle`).
 fn set_motor_gains(ph: &mut Phenotype, muscle: &Muscle) {
-    let skeleton = crate::physics::Skeleton::new(ph, crate::world::VIRTUAL_LINK_MASS, true, true);
+    let skeleton = crate::physics::Skeleton::new(ph, crate::physics::world::VIRTUAL_LINK_MASS, true, true);
     let inverse = crate::physics::hinge_inverse_inertias(&skeleton);
     let mut h = 0;
     for i in 0..ph.parts.len() {

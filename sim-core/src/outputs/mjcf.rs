@@ -9,8 +9,8 @@
 //! damping on the joint, and our torque bound as `forcerange`. Zero gravity,
 //! water's density and the same time step. MuJoCo's own fluid model differs from
 //! the paper's drag, so the comparison is of cost per step, not of trajectories.
-use crate::development::Phenotype;
-use crate::ranges::WATER_DENSITY;
+use crate::creature::development::Phenotype;
+use crate::creature::table1::WATER_DENSITY;
 use glam::{Quat, Vec3};
 use std::fmt::Write;
 
@@ -124,8 +124,8 @@ fn write_body(out: &mut String, ph: &Phenotype, i: usize, indent: usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::development::develop;
-    use crate::random::random_genotype;
+    use crate::creature::development::develop;
+    use crate::creature::random::random_genotype;
 
     #[test]
     fn every_part_joint_and_actuator_is_there() {

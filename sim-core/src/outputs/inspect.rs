@@ -3,20 +3,20 @@
 //! state, never recomputed by the page.
 //!
 //! - Per body part ([`PartDrag`]): the drag force and torque of equations 2 to 9
-//!   (as bounded by [`crate::drag::limited_drag`]) that `Swimmer::step` applied in
+//!   (as bounded by [`crate::physics::drag::limited_drag`]) that `Swimmer::step` applied in
 //!   the last step, in world axes, as the world handed them to the engine.
 //! - Per joint DOF ([`DofState`]): the joint's anchor and its hinge axis in world
 //!   coordinates, the target angle the PD motor aimed for in the last step
 //!   (equation 1, or the brain's modulated signal, mapped onto the DOF's limits)
 //!   and the joint's actual angle after it (Figure 9's lower plot).
-//! - With a brain ([`crate::follow::Follower`]): per DOF the network's scale and
+//! - With a brain ([`crate::tasks::follow::Follower`]): per DOF the network's scale and
 //!   phase outputs (Figure 9's upper plot) and the values held for this cycle.
 //!
 //! [`Swimmer::overlay`] and [`Follower::overlay`] pack all of it into one flat
 //! `f32` buffer (layout in [`OVERLAY_HEADER`], [`PART_FLOATS`], [`DOF_FLOATS`]),
 //! so the page gets it in one call a frame.
-use crate::follow::Follower;
-use crate::world::Swimmer;
+use crate::tasks::follow::Follower;
+use crate::physics::world::Swimmer;
 use glam::Vec3;
 
 /// The drag on one capsule as applied in the last step (world axes).
@@ -77,7 +77,7 @@ impl Swimmer {
     }
 
     /// Every motorised DOF in body-part order, then DOF order (the order of
-    /// [`crate::world::Modulation`]). Empty when the motors are off.
+    /// [`crate::physics::world::Modulation`]). Empty when the motors are off.
     pub fn dof_states(&self) -> Vec<DofState> {
         let modulation = self.modulation.as_ref();
         self.motors
@@ -166,13 +166,13 @@ impl Follower {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::{control_signal, target_angle};
-    use crate::development::develop;
-    use crate::drag::{limited_drag, DragCoefficients};
-    use crate::path::Path;
-    use crate::random::random_genotype;
-    use crate::ranges::WATER_DENSITY;
-    use crate::world::WorldSettings;
+    use crate::creature::controller::{control_signal, target_angle};
+    use crate::creature::development::develop;
+    use crate::physics::drag::{limited_drag, DragCoefficients};
+    use crate::tasks::path::Path;
+    use crate::creature::random::random_genotype;
+    use crate::creature::table1::WATER_DENSITY;
+    use crate::physics::world::WorldSettings;
 
     fn swimmer(seed: u64) -> Swimmer {
         Swimmer::new(&random_genotype(seed), &WorldSettings::default())
@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn a_lone_capsule_pushed_sideways_feels_equation_2() {
-        let g: crate::genotype::Genotype = serde_json::from_value(serde_json::json!({
+        let g: crate::creature::genotype::Genotype = serde_json::from_value(serde_json::json!({
             "format": "evoswim-genome", "version": 1, "cycle_duration": 0.8, "root": 0,
             "nodes": [{"length": 0.6, "radius": 0.2, "recursion_limit": 1,
                        "dofs": [{"min": -0.5, "max": 0.5, "controller": {"points": [0.0, 0.0]}}]}],

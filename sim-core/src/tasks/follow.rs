@@ -3,7 +3,7 @@
 //!
 //! Each step: the target point of Figure 7 from the centre of mass and its velocity;
 //! the brain's inputs in the central body's frame; at the start of each controller
-//! cycle the brain's outputs are sampled and held (`crate::brain`); one physics step;
+//! cycle the brain's outputs are sampled and held (`crate::creature::brain`); one physics step;
 //! then equation 11's integrand `k1 d_min - k2 v_t - k3 a_T` (lower is better):
 //! d_min the distance to the path, v_t the centre of mass velocity along the nearest
 //! segment's direction, a_T its acceleration towards the target point.
@@ -11,12 +11,12 @@
 //! Before the run the creature is set on the path: turned about its centre of mass so
 //! that the way it swims straight (measured over `ORIENT_STEPS` with the brain off)
 //! points along the path's first segment, and put at the path's first point.
-use crate::brain::{BrainGene, Network};
-use crate::development::{develop, develop_with};
-use crate::drag::DragForm;
-use crate::genotype::Genotype;
-use crate::path::Path;
-use crate::world::{Modulation, PhysicsSettings, Swimmer};
+use crate::creature::brain::{BrainGene, Network};
+use crate::creature::development::{develop, develop_with};
+use crate::physics::drag::DragForm;
+use crate::creature::genotype::Genotype;
+use crate::tasks::path::Path;
+use crate::physics::world::{Modulation, PhysicsSettings, Swimmer};
 use glam::{Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -192,7 +192,7 @@ impl Follower {
         drag_form: DragForm,
         physics: &PhysicsSettings,
     ) -> Follower {
-        let place = placement_in(g, &path, crate::world::DT, drag_form, physics);
+        let place = placement_in(g, &path, crate::physics::world::DT, drag_form, physics);
         let body_length = develop(g).body_length;
         let settings = FollowSettings {
             steps: u32::MAX,
@@ -226,10 +226,10 @@ impl Follower {
         let gene = match brain {
             Some(b) => b,
             None => {
-                let hidden = crate::brain::inputs(dofs);
+                let hidden = crate::creature::brain::inputs(dofs);
                 zero = BrainGene {
                     hidden,
-                    weights: vec![0.0; crate::brain::chromosome_length(dofs, hidden)],
+                    weights: vec![0.0; crate::creature::brain::chromosome_length(dofs, hidden)],
                 };
                 &zero
             }
@@ -369,7 +369,7 @@ impl Follower {
             heading_failure: self.heading_failure || group == Group::HeadingFailure,
             blew_up: group == Group::BlewUp,
             body_length: self.body_length,
-            substeps: crate::swim::mean_substeps(&self.swimmer),
+            substeps: crate::tasks::swim::mean_substeps(&self.swimmer),
             max_penetration: self.swimmer.max_penetration(),
         }
     }
@@ -430,9 +430,9 @@ pub fn report_settings(
     steps: Option<u32>,
     physics: &PhysicsSettings,
 ) -> Result<(FollowSettings, Placement), crate::error::InputError> {
-    let dt = crate::world::DT;
+    let dt = crate::physics::world::DT;
     if let Some(n) = steps {
-        crate::swim::check_steps(n)?;
+        crate::tasks::swim::check_steps(n)?;
     }
     physics.validate()?;
     let place = placement_in(g, path, dt, DragForm::Consistent, physics);
@@ -510,7 +510,7 @@ impl EvalContext {
 #[derive(Clone, Debug)]
 pub struct BrainEvaluator {
     creature: Genotype,
-    /// The brain's length for this creature (`crate::brain::chromosome_length`).
+    /// The brain's length for this creature (`crate::creature::brain::chromosome_length`).
     weights: usize,
     hidden: usize,
     /// The training path first, then any more, each with its placement.
@@ -533,7 +533,7 @@ impl BrainEvaluator {
             runs.push((to_path(points)?, *place));
         }
         Ok(BrainEvaluator {
-            weights: crate::brain::chromosome_length(develop(&ctx.creature).dofs(), ctx.hidden),
+            weights: crate::creature::brain::chromosome_length(develop(&ctx.creature).dofs(), ctx.hidden),
             creature: ctx.creature.clone(),
             hidden: ctx.hidden,
             runs,
@@ -620,7 +620,7 @@ mod tests {
     fn a_run_that_went_non_finite_is_a_blow_up_with_the_worst_fitness() {
         // Before, a non-finite figure was reported as 0: a plausible survivor's score.
         let path = Path::new(vec![Vec3::ZERO, Vec3::new(30.0, 0.0, 0.0)]).unwrap();
-        let mut f = Follower::new(&crate::random::random_genotype(3), path);
+        let mut f = Follower::new(&crate::creature::random::random_genotype(3), path);
         for _ in 0..20 {
             assert!(f.step());
         }

@@ -11,13 +11,13 @@
 //!
 //! A person may narrow the ranges (a class comparing thin creatures with fat ones,
 //! say), never widen them: each must lie within the hard caps of
-//! `crate::ranges`, which every genome file is validated against. The ranges are
+//! `crate::creature::table1`, which every genome file is validated against. The ranges are
 //! gene ranges: a part grown through an edge has its node's size times the edge's
 //! scale factors (multiplied along the path from the root, then clamped to the hard
 //! caps by development). Set `scale` to [1, 1] for every developed part to keep its
 //! node's size, and so stay within `length` and `radius`.
 use crate::error::InputError;
-use crate::ranges;
+use crate::creature::table1;
 use serde::{Deserialize, Serialize};
 
 /// Gene ranges, each `[min, max]` inclusive. Missing fields take Table 1's values.
@@ -52,23 +52,23 @@ pub const INITIAL_SCALE: (f32, f32) = (0.7, 1.3);
 impl Default for GenerationRanges {
     fn default() -> Self {
         GenerationRanges {
-            body_parts: (ranges::MIN_PARTS, ranges::MAX_PARTS),
-            length: ranges::LENGTH,
-            radius: ranges::RADIUS,
-            theta: ranges::ANGLE,
-            phi: ranges::ANGLE,
-            delta: ranges::ANGLE,
-            cycle_duration: ranges::CYCLE_DURATION,
-            control_points: ranges::CONTROL_POINTS,
-            dofs: ranges::DOFS,
-            scale: ranges::SCALE,
+            body_parts: (table1::MIN_PARTS, table1::MAX_PARTS),
+            length: table1::LENGTH,
+            radius: table1::RADIUS,
+            theta: table1::ANGLE,
+            phi: table1::ANGLE,
+            delta: table1::ANGLE,
+            cycle_duration: table1::CYCLE_DURATION,
+            control_points: table1::CONTROL_POINTS,
+            dofs: table1::DOFS,
+            scale: table1::SCALE,
         }
     }
 }
 
 /// The hard caps each range must lie within (what genome validation enforces;
 /// body parts: at least 1, at most the development cap).
-pub const BODY_PARTS_CAP: (usize, usize) = (1, ranges::MAX_PARTS);
+pub const BODY_PARTS_CAP: (usize, usize) = (1, table1::MAX_PARTS);
 
 fn check_real(field: &str, (lo, hi): (f32, f32), cap: (f32, f32)) -> Result<(), InputError> {
     for x in [lo, hi] {
@@ -110,23 +110,23 @@ impl GenerationRanges {
     /// allowed [0.1, 0.4]`.
     pub fn validate(&self) -> Result<(), InputError> {
         check_ordered("body_parts", self.body_parts, BODY_PARTS_CAP)?;
-        check_real("length", self.length, ranges::LENGTH)?;
-        check_real("radius", self.radius, ranges::RADIUS)?;
-        check_real("theta", self.theta, ranges::ANGLE)?;
-        check_real("phi", self.phi, ranges::ANGLE)?;
-        check_real("delta", self.delta, ranges::ANGLE)?;
+        check_real("length", self.length, table1::LENGTH)?;
+        check_real("radius", self.radius, table1::RADIUS)?;
+        check_real("theta", self.theta, table1::ANGLE)?;
+        check_real("phi", self.phi, table1::ANGLE)?;
+        check_real("delta", self.delta, table1::ANGLE)?;
         check_real(
             "cycle_duration",
             self.cycle_duration,
-            ranges::CYCLE_DURATION,
+            table1::CYCLE_DURATION,
         )?;
         check_ordered(
             "control_points",
             self.control_points,
-            ranges::CONTROL_POINTS,
+            table1::CONTROL_POINTS,
         )?;
-        check_ordered("dofs", self.dofs, ranges::DOFS)?;
-        check_real("scale", self.scale, ranges::SCALE)?;
+        check_ordered("dofs", self.dofs, table1::DOFS)?;
+        check_real("scale", self.scale, table1::SCALE)?;
         Ok(())
     }
 

@@ -1,7 +1,7 @@
 //! The path a creature follows in stage 2: a piecewise linear curve in 3D (section
 //! 7.1), read from the contract's path file, and the target point of Figure 7.
 use crate::error::{parse_json, InputError};
-use crate::genotype::check_header;
+use crate::creature::genotype::check_header;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 

@@ -6,7 +6,7 @@
 //! Lpercent, theta, phi, delta) and scales it. Edges may be recursive; development
 //! (`development.rs`) unrolls them. Serialised as the contract's genome format, version 1.
 use crate::error::{check_count, check_range, parse_json, InputError};
-use crate::ranges::*;
+use crate::creature::table1::*;
 use serde::{Deserialize, Serialize};
 
 pub const GENOME_FORMAT: &str = "evoswim-genome";
@@ -25,9 +25,9 @@ pub struct Genotype {
     pub root: usize,
     pub nodes: Vec<NodeGene>,
     pub edges: Vec<EdgeGene>,
-    /// The stage-2 brain, once trained (`crate::brain`).
+    /// The stage-2 brain, once trained (`crate::creature::brain`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub brain: Option<crate::brain::BrainGene>,
+    pub brain: Option<crate::creature::brain::BrainGene>,
     /// Free-form record of how the creature was made (seed, settings, fitness).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub provenance: Option<serde_json::Value>,
@@ -140,8 +140,8 @@ impl Genotype {
             e.validate(&format!("edges[{i}]"), self.nodes.len())?;
         }
         if let Some(b) = &self.brain {
-            let dofs = crate::development::develop(self).dofs();
-            let inputs = crate::brain::inputs(dofs);
+            let dofs = crate::creature::development::develop(self).dofs();
+            let inputs = crate::creature::brain::inputs(dofs);
             if b.hidden < 1 || b.hidden > 2 * inputs.max(1) {
                 return Err(InputError::new(
                     "brain.hidden",
@@ -152,7 +152,7 @@ impl Genotype {
                     ),
                 ));
             }
-            let want = crate::brain::chromosome_length(dofs, b.hidden);
+            let want = crate::creature::brain::chromosome_length(dofs, b.hidden);
             if b.weights.len() != want {
                 return Err(InputError::new(
                     "brain.weights",
@@ -167,7 +167,7 @@ impl Genotype {
                 check_range(
                     &format!("brain.weights[{k}]"),
                     *w,
-                    (-crate::brain::MAX_WEIGHT, crate::brain::MAX_WEIGHT),
+                    (-crate::creature::brain::MAX_WEIGHT, crate::creature::brain::MAX_WEIGHT),
                 )?;
             }
         }

@@ -12,7 +12,7 @@
 //! - The paper writes w^2; we use |w| w so the torque always opposes the rotation.
 //!
 //! [`limited_drag`] applies this over a time step without ever reversing a velocity.
-use crate::exact::length;
+use crate::physics::exact::length;
 use core::f32::consts::PI;
 use glam::Vec3;
 

@@ -2,10 +2,10 @@
 //!
 //! The report is serialised here, once, so that the native CLI and the wasm build
 //! print the same JSON, bit for bit.
-use crate::drag::DragForm;
+use crate::physics::drag::DragForm;
 use crate::error::InputError;
-use crate::genotype::Genotype;
-use crate::world::{check_dt, Swimmer, WorldSettings};
+use crate::creature::genotype::Genotype;
+use crate::physics::world::{check_dt, Swimmer, WorldSettings};
 use serde::Serialize;
 
 /// The longest run we accept, in steps.
