@@ -17,6 +17,7 @@ use core::f32::consts::PI;
 use glam::Vec3;
 
 /// Which hemisphere torque to use (equations 6-8).
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DragForm {

@@ -21,6 +21,7 @@ use crate::ranges;
 use serde::{Deserialize, Serialize};
 
 /// Gene ranges, each `[min, max]` inclusive. Missing fields take Table 1's values.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GenerationRanges {
@@ -105,28 +106,36 @@ fn check_ordered<T: PartialOrd + std::fmt::Display>(
 }
 
 impl GenerationRanges {
+    /// The hard cap of each range, as one value: `validate` holds every range
+    /// within it, and the page's settings panel bounds its controls by it.
+    pub const CAPS: GenerationRanges = GenerationRanges {
+        body_parts: BODY_PARTS_CAP,
+        length: ranges::LENGTH,
+        radius: ranges::RADIUS,
+        theta: ranges::ANGLE,
+        phi: ranges::ANGLE,
+        delta: ranges::ANGLE,
+        cycle_duration: ranges::CYCLE_DURATION,
+        control_points: ranges::CONTROL_POINTS,
+        dofs: ranges::DOFS,
+        scale: ranges::SCALE,
+    };
+
     /// Each range is `min <= max` and lies within its hard cap; the first problem
     /// is one line naming the field, e.g. `ranges.radius: [0.05, 0.2] is outside the
     /// allowed [0.1, 0.4]`.
     pub fn validate(&self) -> Result<(), InputError> {
-        check_ordered("body_parts", self.body_parts, BODY_PARTS_CAP)?;
-        check_real("length", self.length, ranges::LENGTH)?;
-        check_real("radius", self.radius, ranges::RADIUS)?;
-        check_real("theta", self.theta, ranges::ANGLE)?;
-        check_real("phi", self.phi, ranges::ANGLE)?;
-        check_real("delta", self.delta, ranges::ANGLE)?;
-        check_real(
-            "cycle_duration",
-            self.cycle_duration,
-            ranges::CYCLE_DURATION,
-        )?;
-        check_ordered(
-            "control_points",
-            self.control_points,
-            ranges::CONTROL_POINTS,
-        )?;
-        check_ordered("dofs", self.dofs, ranges::DOFS)?;
-        check_real("scale", self.scale, ranges::SCALE)?;
+        let cap = &Self::CAPS;
+        check_ordered("body_parts", self.body_parts, cap.body_parts)?;
+        check_real("length", self.length, cap.length)?;
+        check_real("radius", self.radius, cap.radius)?;
+        check_real("theta", self.theta, cap.theta)?;
+        check_real("phi", self.phi, cap.phi)?;
+        check_real("delta", self.delta, cap.delta)?;
+        check_real("cycle_duration", self.cycle_duration, cap.cycle_duration)?;
+        check_ordered("control_points", self.control_points, cap.control_points)?;
+        check_ordered("dofs", self.dofs, cap.dofs)?;
+        check_real("scale", self.scale, cap.scale)?;
         Ok(())
     }
 

@@ -42,6 +42,7 @@ pub const SATURATION_ANGLE: f32 = 0.5;
 /// alone: a thin limb on a thick body got a motor far quicker than the step, and
 /// the evolved gaits were the coarse step's, not the water's; the figures are in
 /// docs/model.md, "Motors and muscles".)
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Muscle {

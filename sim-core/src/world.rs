@@ -129,6 +129,7 @@ impl WorldSettings {
 
 /// The physics a run's settings file or flags choose (the part of
 /// [`WorldSettings`] a person sets). Fields missing from JSON take the defaults.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PhysicsSettings {

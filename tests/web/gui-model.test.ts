@@ -39,6 +39,19 @@ describe('the settings panel model', () => {
     }
   });
 
+  it('sends, with the paper’s values, exactly the JSON it always has (the runs compare bit for bit)', () => {
+    // The values come from the generated shared/core-types.ts; the text, key order included, is the wire format.
+    expect(JSON.stringify(evolveExtras(PAPER))).toBe(
+      '{"elite_fraction":0.2,"copy_rate":0.3,"crossover_rate":0.3,"graft_rate":0.3,"random_rate":0.1,"fitter_probability":0.9,' +
+        '"mutation":{"parameters_per_genotype":2,"step":0.1,"add_node":0.05,"drop_node":0.05,"add_edge":0.05,"drop_edge":0.05,"recursion":0.05,"dof_count":0.05,"point_count":0.05},' +
+        '"ranges":{"body_parts":[3,10],"length":[0.2,1],"radius":[0.1,0.4],"theta":[0,3.1415927],"phi":[0,3.1415927],"delta":[0,3.1415927],"cycle_duration":[0.3,1.2],"control_points":[2,6],"dofs":[1,3],"scale":[0.5,2]},' +
+        '"drag_form":"consistent","physics":{"integrator":"adaptive","muscle":{"stress":300000,"time_constant":0.04}},"heading_window":5}',
+    );
+    expect(JSON.stringify(trainExtras(PAPER))).toBe(
+      '{"k1":0.1,"k2":2,"k3":1,"drag_form":"consistent","physics":{"integrator":"adaptive","muscle":{"stress":300000,"time_constant":0.04}}}',
+    );
+  });
+
   it('sends the core’s field names, and copies rather than shares', () => {
     const s = copySettings(PAPER);
     s.ranges.radius[1] = 0.2;

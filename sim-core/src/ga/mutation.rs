@@ -14,6 +14,7 @@ use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 
 /// How often each kind of mutation happens.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MutationRates {

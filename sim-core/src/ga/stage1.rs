@@ -29,6 +29,7 @@ use serde::{Deserialize, Serialize};
 
 /// Everything that defines a run: the same settings give the same run. Fields
 /// missing from JSON take the paper's values.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EvolveSettings {

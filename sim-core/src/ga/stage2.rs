@@ -25,6 +25,7 @@ use crate::rng::{derive_seed, Rng};
 use crate::world::PhysicsSettings;
 use serde::{Deserialize, Serialize};
 
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TrainSettings {

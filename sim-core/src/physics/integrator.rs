@@ -46,6 +46,7 @@ pub const BOGACKI_SHAMPINE: Tableau = Tableau {
 };
 
 /// How a step of `dt` is integrated.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {

@@ -6,7 +6,19 @@
 //
 // Field names are sim-core's (`EvolveSettings`, `GenerationRanges`,
 // `MutationRates`, `TrainSettings`), so the JSON goes to the core unchanged and a
-// downloaded file works with `evoswim evolve --settings FILE`.
+// downloaded file works with `evoswim evolve --settings FILE`. The types, the
+// paper's values and the caps come from the core (shared/core-types.ts,
+// generated from the Rust by `npm run types`), not from a copy.
+import {
+  EVOLVE_DEFAULTS,
+  MAX_HEADING_WINDOW,
+  MUSCLE_STRESS_RANGE,
+  MUSCLE_TIME_RANGE,
+  RANGE_CAPS as CORE_RANGE_CAPS,
+  TRAIN_DEFAULTS,
+  type GenerationRanges,
+  type MutationRates,
+} from '../shared/core-types';
 import type { DragForm } from '../shared/protocol';
 
 export type { DragForm };
@@ -21,31 +33,10 @@ export type { DragForm };
 export type PhysicsChoice = 'adaptive' | 'paper';
 
 /** sim-core `GenerationRanges`: each `[min, max]`. */
-export interface Ranges {
-  body_parts: [number, number];
-  length: [number, number];
-  radius: [number, number];
-  theta: [number, number];
-  phi: [number, number];
-  delta: [number, number];
-  cycle_duration: [number, number];
-  control_points: [number, number];
-  dofs: [number, number];
-  scale: [number, number];
-}
+export type Ranges = GenerationRanges;
 
 /** sim-core `MutationRates`. */
-export interface Mutation {
-  parameters_per_genotype: number;
-  step: number;
-  add_node: number;
-  drop_node: number;
-  add_edge: number;
-  drop_edge: number;
-  recursion: number;
-  dof_count: number;
-  point_count: number;
-}
+export type Mutation = MutationRates;
 
 /** Everything the settings panel holds (the seed lives in the stage-1 form). */
 export interface GuiSettings {
@@ -70,59 +61,52 @@ export interface GuiSettings {
 }
 
 /** f32 pi as sim-core writes it (Table 1's angle ranges end there). */
-export const PI_F32 = 3.1415927;
+export const PI_F32 = CORE_RANGE_CAPS.theta[1];
+
+/** A fresh `[min, max]` (the panel edits its own). */
+function pair([lo, hi]: readonly [number, number]): [number, number] {
+  return [lo, hi];
+}
+
+/** The integrator of the core's default physics, as the panel's choice. */
+function physicsChoice(integrator: string): PhysicsChoice {
+  if (integrator === 'adaptive' || integrator === 'paper') return integrator;
+  throw new Error(`sim-core's default integrator ${JSON.stringify(integrator)} is not one the panel offers`);
+}
 
 /**
  * The paper's values: Table 1 (ranges, k1 k2 k3), section 8 (elites 20%,
  * copy 30% with the fitter at 90%, crossover 30%, grafting 30%, random 10%);
  * where the paper is silent, sim-core's defaults (mutation rates, DOF per joint,
- * scale factors) and the consistent drag form.
+ * scale factors) and the consistent drag form. All read from sim-core's
+ * `EvolveSettings::default()` and `TrainSettings::default()`.
  */
 export const PAPER: Readonly<GuiSettings> = Object.freeze({
-  elite_fraction: 0.2,
-  copy_rate: 0.3,
-  crossover_rate: 0.3,
-  graft_rate: 0.3,
-  random_rate: 0.1,
-  fitter_probability: 0.9,
-  mutation: Object.freeze({
-    parameters_per_genotype: 2,
-    step: 0.1,
-    add_node: 0.05,
-    drop_node: 0.05,
-    add_edge: 0.05,
-    drop_edge: 0.05,
-    recursion: 0.05,
-    dof_count: 0.05,
-    point_count: 0.05,
-  }) as Mutation,
-  ranges: Object.freeze({
-    body_parts: [3, 10],
-    length: [0.2, 1],
-    radius: [0.1, 0.4],
-    theta: [0, PI_F32],
-    phi: [0, PI_F32],
-    delta: [0, PI_F32],
-    cycle_duration: [0.3, 1.2],
-    control_points: [2, 6],
-    dofs: [1, 3],
-    scale: [0.5, 2],
-  }) as Ranges,
-  drag_form: 'consistent',
-  physics: 'adaptive',
-  muscle_stress: 300000,
-  muscle_time: 0.04,
-  heading_window: 5,
-  k1: 0.1,
-  k2: 2,
-  k3: 1,
+  elite_fraction: EVOLVE_DEFAULTS.elite_fraction,
+  copy_rate: EVOLVE_DEFAULTS.copy_rate,
+  crossover_rate: EVOLVE_DEFAULTS.crossover_rate,
+  graft_rate: EVOLVE_DEFAULTS.graft_rate,
+  random_rate: EVOLVE_DEFAULTS.random_rate,
+  fitter_probability: EVOLVE_DEFAULTS.fitter_probability,
+  mutation: Object.freeze({ ...EVOLVE_DEFAULTS.mutation }) as Mutation,
+  ranges: Object.freeze(
+    Object.fromEntries(Object.entries(EVOLVE_DEFAULTS.ranges).map(([k, v]) => [k, pair(v)])),
+  ) as Ranges,
+  drag_form: EVOLVE_DEFAULTS.drag_form,
+  physics: physicsChoice(EVOLVE_DEFAULTS.physics.integrator),
+  muscle_stress: EVOLVE_DEFAULTS.physics.muscle.stress,
+  muscle_time: EVOLVE_DEFAULTS.physics.muscle.time_constant,
+  heading_window: EVOLVE_DEFAULTS.heading_window,
+  k1: TRAIN_DEFAULTS.k1,
+  k2: TRAIN_DEFAULTS.k2,
+  k3: TRAIN_DEFAULTS.k3,
 }) as GuiSettings;
 
 /** The panel's bounds of the physics numbers (the core's: sim-core `mass::MUSCLE_*_RANGE`, `fitness::MAX_HEADING_WINDOW`). */
 export const PHYSICS_CAPS = {
-  muscle_stress: { cap: [1e4, 1e7] as [number, number], step: 1e4 },
-  muscle_time: { cap: [0.005, 0.5] as [number, number], step: 0.005 },
-  heading_window: { cap: [0, 60] as [number, number], step: 0.5 },
+  muscle_stress: { cap: pair(MUSCLE_STRESS_RANGE), step: 1e4 },
+  muscle_time: { cap: pair(MUSCLE_TIME_RANGE), step: 0.005 },
+  heading_window: { cap: [0, MAX_HEADING_WINDOW] as [number, number], step: 0.5 },
 } as const;
 export const PHYSICS_KEYS = ['muscle_stress', 'muscle_time', 'heading_window'] as const;
 
@@ -154,23 +138,24 @@ export const RANGE_KEYS = Object.keys(PAPER.ranges) as (keyof Ranges)[];
 export const K_KEYS = ['k1', 'k2', 'k3'] as const;
 
 /**
- * The hard caps of each range (sim-core `crate::ranges`, which every genome is
- * validated against), the step of its controls and whether it counts things.
+ * The hard caps of each range (sim-core `GenerationRanges::CAPS`, which every
+ * genome is validated against), the step of its controls and whether it counts
+ * things.
  */
 export const RANGE_CAPS: Record<keyof Ranges, { cap: [number, number]; step: number; whole: boolean; unit: string }> = {
-  body_parts: { cap: [1, 10], step: 1, whole: true, unit: '' },
-  length: { cap: [0.2, 1], step: 0.01, whole: false, unit: 'm' },
-  radius: { cap: [0.1, 0.4], step: 0.01, whole: false, unit: 'm' },
-  theta: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
-  phi: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
-  delta: { cap: [0, PI_F32], step: 0.01, whole: false, unit: 'rad' },
-  cycle_duration: { cap: [0.3, 1.2], step: 0.01, whole: false, unit: 's' },
-  control_points: { cap: [2, 6], step: 1, whole: true, unit: '' },
-  dofs: { cap: [1, 3], step: 1, whole: true, unit: '' },
-  scale: { cap: [0.5, 2], step: 0.01, whole: false, unit: '×' },
+  body_parts: { cap: pair(CORE_RANGE_CAPS.body_parts), step: 1, whole: true, unit: '' },
+  length: { cap: pair(CORE_RANGE_CAPS.length), step: 0.01, whole: false, unit: 'm' },
+  radius: { cap: pair(CORE_RANGE_CAPS.radius), step: 0.01, whole: false, unit: 'm' },
+  theta: { cap: pair(CORE_RANGE_CAPS.theta), step: 0.01, whole: false, unit: 'rad' },
+  phi: { cap: pair(CORE_RANGE_CAPS.phi), step: 0.01, whole: false, unit: 'rad' },
+  delta: { cap: pair(CORE_RANGE_CAPS.delta), step: 0.01, whole: false, unit: 'rad' },
+  cycle_duration: { cap: pair(CORE_RANGE_CAPS.cycle_duration), step: 0.01, whole: false, unit: 's' },
+  control_points: { cap: pair(CORE_RANGE_CAPS.control_points), step: 1, whole: true, unit: '' },
+  dofs: { cap: pair(CORE_RANGE_CAPS.dofs), step: 1, whole: true, unit: '' },
+  scale: { cap: pair(CORE_RANGE_CAPS.scale), step: 0.01, whole: false, unit: '×' },
 };
 
-/** The largest k the panel offers (the core takes up to 100). */
+/** The largest k the panel offers (the core takes up to `K_MAX`, 100). */
 export const K_PANEL_MAX = 10;
 
 /** A deep copy (the panel edits its own). */
@@ -190,8 +175,8 @@ export function evolveExtras(s: Readonly<GuiSettings>) {
     graft_rate: c.graft_rate,
     random_rate: c.random_rate,
     fitter_probability: c.fitter_probability,
-    mutation: c.mutation as unknown as Record<string, number>,
-    ranges: c.ranges as unknown as Record<string, [number, number]>,
+    mutation: c.mutation,
+    ranges: c.ranges,
     drag_form: c.drag_form,
     physics: physicsSettings(c),
     heading_window: c.heading_window,

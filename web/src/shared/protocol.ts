@@ -9,6 +9,19 @@
 // Each side handles its half with a switch whose default calls `assertNever`, so
 // a new message kind that one side forgets fails to compile.
 
+// The settings types are generated from sim-core's (core-types.ts, `npm run types`).
+import type { DragForm, EvolveSettings as CoreEvolveSettings, PhysicsSettings, TrainSettings as CoreTrainSettings } from './core-types';
+
+/** Which hemisphere torque of equations 6 to 8 (sim-core `DragForm`): l^3, or l^2 as printed. */
+export type { DragForm };
+
+/**
+ * Every field optional, all the way down (a `[min, max]` pair stays whole): the
+ * settings the page sends, where a field left out takes the core's default
+ * (sim-core's `#[serde(default)]`).
+ */
+export type DeepPartial<T> = T extends readonly unknown[] ? T : T extends object ? { [K in keyof T]?: DeepPartial<T[K]> } : T;
+
 /** Centre of mass, metres. */
 export type Vec3 = [number, number, number];
 
@@ -24,9 +37,6 @@ export interface LoadMessage {
   /** Equation 10's heading window (s); absent: the default. */
   heading?: number;
 }
-
-/** Which hemisphere torque of equations 6 to 8 (sim-core `DragForm`): l^3, or l^2 as printed. */
-export type DragForm = 'consistent' | 'printed';
 
 /** Page → worker: develop the random creature of this seed (the page's fallback). */
 export interface LoadRandomMessage {
@@ -120,41 +130,16 @@ export interface ErrorMessage {
 // Stage 1 evolution: page <-> coordinator <-> evaluation pool.
 
 /**
- * What the page lets a person choose for a stage-1 run; the rest of the
- * settings take the paper's values (sim-core `EvolveSettings`). Sent as JSON to
- * `new Evolution(...)`, so the field names are the Rust ones.
+ * The stage-1 settings the page sends (sim-core `EvolveSettings`, generated in
+ * `core-types.ts`): the run's size always, the rest as the settings panel sets
+ * it (web/src/client/gui-model.ts) or not at all (the core's defaults). Sent as JSON
+ * to `new Evolution(...)`, so the field names are the Rust ones.
  */
-export interface EvolveSettings {
-  seed: number;
-  population: number;
-  generations: number;
-  steps: number;
-  phase_shift: boolean;
-  // The settings panel's (web/src/client/gui.ts); absent: the paper's values.
-  elite_fraction?: number;
-  copy_rate?: number;
-  crossover_rate?: number;
-  graft_rate?: number;
-  random_rate?: number;
-  fitter_probability?: number;
-  /** sim-core `MutationRates`. */
-  mutation?: Record<string, number>;
-  /** sim-core `GenerationRanges`: Table 1's ranges, each `[min, max]`. */
-  ranges?: Record<string, [number, number]>;
-  drag_form?: DragForm;
-  /** sim-core `PhysicsSettings`; absent: the default. */
-  physics?: PhysicsSettingsJson;
-  /** Equation 10's heading window (s). */
-  heading_window?: number;
-}
+export type EvolveSettings = Pick<CoreEvolveSettings, 'seed' | 'population' | 'generations' | 'steps' | 'phase_shift'> &
+  DeepPartial<CoreEvolveSettings>;
 
 /** sim-core `PhysicsSettings` as the page sends it (missing fields: the core's defaults). */
-export interface PhysicsSettingsJson {
-  integrator?: 'adaptive' | 'fixed' | 'paper';
-  substeps?: number;
-  tolerance?: number;
-  muscle?: { stress?: number; time_constant?: number };
-}
+export type PhysicsSettingsJson = DeepPartial<PhysicsSettings>;
 
 /** Page → coordinator: start a new run with a pool of `workers` evaluation workers. */
 export interface EvolveStartMessage {
@@ -326,19 +311,12 @@ export interface EvalErrorMessage {
 // ---------------------------------------------------------------------------
 // Stage 2 training: page <-> training coordinator <-> evaluation pool.
 
-/** What the page lets a person choose for a stage-2 run (sim-core `TrainSettings` field names). */
-export interface TrainSettings {
-  seed: number;
-  population: number;
-  generations: number;
-  steps: number;
-  /** Equation 11's weights (the settings panel's); absent: Table 1's 0.1, 2.0, 1.0. */
-  k1?: number;
-  k2?: number;
-  k3?: number;
-  drag_form?: DragForm;
-  physics?: PhysicsSettingsJson;
-}
+/**
+ * The stage-2 settings the page sends (sim-core `TrainSettings`, generated in
+ * `core-types.ts`): the run's size always; equation 11's k1, k2, k3, the drag
+ * form and the physics from the settings panel; the rest the core's defaults.
+ */
+export type TrainSettings = Pick<CoreTrainSettings, 'seed' | 'population' | 'generations' | 'steps'> & DeepPartial<CoreTrainSettings>;
 
 /** Page → training coordinator: train `genome`'s brain on `path` (both JSON) with a pool of `workers`. */
 export interface TrainStartMessage {
