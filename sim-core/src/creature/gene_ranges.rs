@@ -21,6 +21,7 @@ use crate::creature::table1;
 use serde::{Deserialize, Serialize};
 
 /// Gene ranges, each `[min, max]` inclusive. Missing fields take Table 1's values.
+#[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GenerationRanges {
@@ -105,28 +106,36 @@ fn check_ordered<T: PartialOrd + std::fmt::Display>(
 }
 
 impl GenerationRanges {
+    /// The hard cap of each range, as one value: `validate` holds every range
+    /// within it, and the page's settings panel bounds its controls by it.
+    pub const CAPS: GenerationRanges = GenerationRanges {
+        body_parts: BODY_PARTS_CAP,
+        length: table1::LENGTH,
+        radius: table1::RADIUS,
+        theta: table1::ANGLE,
+        phi: table1::ANGLE,
+        delta: table1::ANGLE,
+        cycle_duration: table1::CYCLE_DURATION,
+        control_points: table1::CONTROL_POINTS,
+        dofs: table1::DOFS,
+        scale: table1::SCALE,
+    };
+
     /// Each range is `min <= max` and lies within its hard cap; the first problem
     /// is one line naming the field, e.g. `ranges.radius: [0.05, 0.2] is outside the
     /// allowed [0.1, 0.4]`.
     pub fn validate(&self) -> Result<(), InputError> {
-        check_ordered("body_parts", self.body_parts, BODY_PARTS_CAP)?;
-        check_real("length", self.length, table1::LENGTH)?;
-        check_real("radius", self.radius, table1::RADIUS)?;
-        check_real("theta", self.theta, table1::ANGLE)?;
-        check_real("phi", self.phi, table1::ANGLE)?;
-        check_real("delta", self.delta, table1::ANGLE)?;
-        check_real(
-            "cycle_duration",
-            self.cycle_duration,
-            table1::CYCLE_DURATION,
-        )?;
-        check_ordered(
-            "control_points",
-            self.control_points,
-            table1::CONTROL_POINTS,
-        )?;
-        check_ordered("dofs", self.dofs, table1::DOFS)?;
-        check_real("scale", self.scale, table1::SCALE)?;
+        let cap = &Self::CAPS;
+        check_ordered("body_parts", self.body_parts, cap.body_parts)?;
+        check_real("length", self.length, cap.length)?;
+        check_real("radius", self.radius, cap.radius)?;
+        check_real("theta", self.theta, cap.theta)?;
+        check_real("phi", self.phi, cap.phi)?;
+        check_real("delta", self.delta, cap.delta)?;
+        check_real("cycle_duration", self.cycle_duration, cap.cycle_duration)?;
+        check_ordered("control_points", self.control_points, cap.control_points)?;
+        check_ordered("dofs", self.dofs, cap.dofs)?;
+        check_real("scale", self.scale, cap.scale)?;
         Ok(())
     }
 
