@@ -7,7 +7,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { EvalBrainsMessage, FromTrainer, TrainSettings, TrainSnapshotMessage } from '../../web/src/shared/protocol';
+import type { EvalBrainsMessage, FromTrainCoordinator, TrainSettings, TrainSnapshotMessage } from '../../web/src/shared/protocol';
 import { cachedBrainEvaluation, evaluateBrains, type BrainEvaluatorLike, type EvaluateBrainFn } from '../../web/src/worker/evaluator';
 import { TrainCoordinator } from '../../web/src/worker/train-stage';
 import { BrainEvaluator, Training, evaluateBrain, type TrainStats } from '../../web/src/wasm';
@@ -45,7 +45,7 @@ type Fault = { kind: 'crash' | 'hang'; worker: number; after: number } | { kind:
 
 /** A whole run with `workers` fake workers, answering batches in an order drawn from `order`. */
 function train(settings: TrainSettings, workers: number, order: number, evaluate: EvaluateBrainFn = evaluateBrain, fault?: Fault): Outcome {
-  const posts: FromTrainer[] = [];
+  const posts: FromTrainCoordinator[] = [];
   let inFlight: { worker: number; msg: EvalBrainsMessage }[] = [];
   let size = 0;
   let clock = 0;
@@ -247,7 +247,7 @@ describe('stage 2 training through the coordinator', () => {
   });
 
   it('stops with one line when a brain cannot be handed out', () => {
-    const posts: FromTrainer[] = [];
+    const posts: FromTrainCoordinator[] = [];
     const sent: EvalBrainsMessage[] = [];
     const made: Training[] = [];
     const trainer = new TrainCoordinator({

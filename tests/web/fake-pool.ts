@@ -2,7 +2,7 @@
 // batches it sends wait in a list, and the test answers them in an order drawn
 // from a seeded generator (so results arrive out of order, across workers, and
 // reversed within a batch), with the real evaluator logic over a given evaluate.
-import type { EvalBatchMessage, FromCoordinator, FromEvaluator, PoolFault, ToCoordinator } from '../../web/src/shared/protocol';
+import type { EvalBatchMessage, FromEvolveCoordinator, FromEvaluator, PoolFault, ToEvolveCoordinator } from '../../web/src/shared/protocol';
 import { EvolveCoordinator, type EvolutionLike } from '../../web/src/worker/evolve-stage';
 import { evaluateBatch, type EvaluateFn } from '../../web/src/worker/evaluator';
 
@@ -28,7 +28,7 @@ export interface InFlight {
 export class FakePool {
   readonly coordinator: EvolveCoordinator;
   /** Every message to the page, in order. */
-  readonly posts: FromCoordinator[] = [];
+  readonly posts: FromEvolveCoordinator[] = [];
   /** Batches sent and not yet answered. */
   inFlight: InFlight[] = [];
   /** Every batch ever sent, in order. */
@@ -71,7 +71,7 @@ export class FakePool {
     });
   }
 
-  page(msg: ToCoordinator): void {
+  page(msg: ToEvolveCoordinator): void {
     this.coordinator.fromPage(msg);
   }
 
@@ -106,10 +106,10 @@ export class FakePool {
   }
 
   /** The last message of a type. */
-  last<T extends FromCoordinator['type']>(type: T): Extract<FromCoordinator, { type: T }> | undefined {
+  last<T extends FromEvolveCoordinator['type']>(type: T): Extract<FromEvolveCoordinator, { type: T }> | undefined {
     for (let i = this.posts.length - 1; i >= 0; i--) {
       const m = this.posts[i];
-      if (m?.type === type) return m as Extract<FromCoordinator, { type: T }>;
+      if (m?.type === type) return m as Extract<FromEvolveCoordinator, { type: T }>;
     }
     return undefined;
   }

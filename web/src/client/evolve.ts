@@ -7,7 +7,7 @@
 // champion swims a full cycle before the next generation is evaluated (watch.ts),
 // otherwise a better one replaces the last at most every few seconds. After a
 // run (or paused) the slider replays the champion of any generation.
-import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromCoordinator, type ToCoordinator, type PoolFault, type MemoryFigures } from '../shared/protocol';
+import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromEvolveCoordinator, type ToEvolveCoordinator, type PoolFault, type MemoryFigures } from '../shared/protocol';
 import { FitnessChart } from './chart';
 import { ChampionRecord } from './champions';
 import type { ErrorSink } from './error-bar';
@@ -418,13 +418,13 @@ export class EvolvePanel {
     if (this.#coordinator) this.#send({ type: 'pool-fault', worker, fault });
   }
 
-  #send(msg: ToCoordinator): void {
+  #send(msg: ToEvolveCoordinator): void {
     const worker = this.#coordinator ?? this.#makeCoordinator();
     if (worker) worker.postMessage(msg);
   }
 
   #makeCoordinator(): Worker | null {
-    const worker = startPageWorker<FromCoordinator>(
+    const worker = startPageWorker<FromEvolveCoordinator>(
       'evolution',
       () => new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' }),
       (message) => this.#host.errors.show('evolve', message),
@@ -442,7 +442,7 @@ export class EvolvePanel {
     return worker;
   }
 
-  #onMessage(msg: FromCoordinator): void {
+  #onMessage(msg: FromEvolveCoordinator): void {
     switch (msg.type) {
       case 'evolve-snapshot': {
         if (this.#offered) this.#hideOffer(); // a resumed run is this page's now

@@ -4,7 +4,7 @@
 // while it shows the training: in watch mode each generation's best brain
 // swims a full cycle before the next generation, otherwise a better one
 // replaces the last at most every few seconds. Saved as it goes, like stage 1.
-import { assertNever, errorText, type FromTrainer, type PoolFault, type TrainPhase, type TrainSettings, type ToTrainer } from '../shared/protocol';
+import { assertNever, errorText, type FromTrainCoordinator, type PoolFault, type TrainPhase, type TrainSettings, type ToTrainCoordinator } from '../shared/protocol';
 import type { ErrorSink } from './error-bar';
 import type { RunOwnership } from './ownership';
 import { parseWhole, RANGES } from './settings';
@@ -378,13 +378,13 @@ export class TrainPanel {
     if (this.#worker) this.#send({ type: 'pool-fault', worker, fault });
   }
 
-  #send(msg: ToTrainer): void {
+  #send(msg: ToTrainCoordinator): void {
     const worker = this.#worker ?? this.#make();
     worker?.postMessage(msg);
   }
 
   #make(): Worker | null {
-    const worker = startPageWorker<FromTrainer>(
+    const worker = startPageWorker<FromTrainCoordinator>(
       'training',
       () => new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' }),
       (message) => this.#host.errors.show('train', message),
@@ -399,7 +399,7 @@ export class TrainPanel {
     return worker;
   }
 
-  #onMessage(msg: FromTrainer): void {
+  #onMessage(msg: FromTrainCoordinator): void {
     switch (msg.type) {
       case 'train-snapshot': {
         if (msg.run < this.#run) return;

@@ -446,13 +446,13 @@ export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'follow
 /** What the simulation worker sends. */
 export type FromWorker = Extract<Message, { type: 'loaded' | 'poses' | 'error' }>;
 /** What the page sends the coordinator. */
-export type ToCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' | 'evolve-watch' | 'evolve-watched' | 'pool-fault' }>;
+export type ToEvolveCoordinator = Extract<Message, { type: 'evolve-start' | 'evolve-resume' | 'evolve-pause' | 'evolve-continue' | 'evolve-watch' | 'evolve-watched' | 'pool-fault' }>;
 /** What the coordinator sends the page. */
-export type FromCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
+export type FromEvolveCoordinator = Extract<Message, { type: 'evolve-snapshot' | 'evolve-progress' | 'evolve-error' }>;
 /** What the page sends the training coordinator. */
-export type ToTrainer = Extract<Message, { type: 'train-start' | 'train-stop' | 'train-resume' | 'train-watch' | 'train-watched' | 'pool-fault' }>;
+export type ToTrainCoordinator = Extract<Message, { type: 'train-start' | 'train-stop' | 'train-resume' | 'train-watch' | 'train-watched' | 'pool-fault' }>;
 /** What the training coordinator sends the page. */
-export type FromTrainer = Extract<Message, { type: 'train-snapshot' | 'train-progress' | 'train-error' }>;
+export type FromTrainCoordinator = Extract<Message, { type: 'train-snapshot' | 'train-progress' | 'train-error' }>;
 /** What a coordinator sends a pool worker. */
 export type ToEvaluator = Extract<Message, { type: 'eval-batch' | 'eval-brains' | 'eval-fault' }>;
 /** What a pool worker sends the coordinator. */

@@ -9,8 +9,8 @@ import {
   type EvalItem,
   type EvalResult,
   type EvolvePhase,
-  type FromCoordinator,
-  type ToCoordinator,
+  type FromEvolveCoordinator,
+  type ToEvolveCoordinator,
 } from '../shared/protocol';
 import { RunCoordinator, type CoordinatorDeps, type GaLike, type Stage } from './run-coordinator';
 
@@ -33,8 +33,8 @@ export interface EvolveTypes {
   fixed: EvalSettings;
   /** The fixed settings and this generation's cull threshold. */
   plan: EvalSettings & { cull: number | null };
-  toCoordinator: ToCoordinator;
-  fromCoordinator: FromCoordinator;
+  toCoordinator: ToEvolveCoordinator;
+  fromCoordinator: FromEvolveCoordinator;
   batch: EvalBatchMessage;
   phase: EvolvePhase;
 }

@@ -8,9 +8,9 @@ import {
   assertNever,
   type EvalBrainsMessage,
   type EvalResult,
-  type FromTrainer,
+  type FromTrainCoordinator,
   type TrainPhase,
-  type ToTrainer,
+  type ToTrainCoordinator,
 } from '../shared/protocol';
 import { RunCoordinator, type CoordinatorDeps, type GaLike, type Stage } from './run-coordinator';
 
@@ -30,8 +30,8 @@ export interface TrainTypes {
   fixed: undefined;
   /** The generation's context and the steps a brain is evaluated for in it. */
   plan: { context: string; steps: number };
-  toCoordinator: ToTrainer;
-  fromCoordinator: FromTrainer;
+  toCoordinator: ToTrainCoordinator;
+  fromCoordinator: FromTrainCoordinator;
   batch: EvalBrainsMessage;
   phase: TrainPhase;
 }
