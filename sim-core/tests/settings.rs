@@ -7,6 +7,7 @@ use sim_core::physics::drag::DragForm;
 use sim_core::ga::evaluation::evaluate;
 use sim_core::ga::stage1::{EvolveSettings, Stage1};
 use sim_core::ga::stage2::{Stage2, TrainSettings};
+use sim_core::ga::strategy::Strategy;
 use sim_core::creature::gene_ranges::GenerationRanges;
 use sim_core::creature::genotype::Genotype;
 use sim_core::tasks::path::Path;

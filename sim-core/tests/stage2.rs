@@ -2,6 +2,7 @@
 //! train and follow commands are tested with the command line, `cli/tests/train.rs`).
 use sim_core::tasks::follow::{follow, placement, FollowReport, FollowSettings, Group};
 use sim_core::ga::stage2::{checktime, Stage2, TrainSettings};
+use sim_core::ga::strategy::Strategy;
 use sim_core::creature::genotype::Genotype;
 use sim_core::tasks::path::Path;
 

@@ -52,17 +52,11 @@ pub const INITIAL_SCALE: (f32, f32) = (0.7, 1.3);
 
 impl Default for GenerationRanges {
     fn default() -> Self {
+        // Table 1's ranges are the caps, but for the body parts: Table 1's start
+        // at MIN_PARTS, the cap's at 1 (BODY_PARTS_CAP).
         GenerationRanges {
             body_parts: (table1::MIN_PARTS, table1::MAX_PARTS),
-            length: table1::LENGTH,
-            radius: table1::RADIUS,
-            theta: table1::ANGLE,
-            phi: table1::ANGLE,
-            delta: table1::ANGLE,
-            cycle_duration: table1::CYCLE_DURATION,
-            control_points: table1::CONTROL_POINTS,
-            dofs: table1::DOFS,
-            scale: table1::SCALE,
+            ..GenerationRanges::CAPS
         }
     }
 }

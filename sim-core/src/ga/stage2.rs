@@ -311,15 +311,8 @@ impl Stage2 {
         }
     }
 
-    /// Evaluates one weight vector of this generation. Pure. (For many, build
-    /// [`Stage2::brain_evaluator`] once.)
-    pub fn evaluate(&self, weights: &[f32]) -> FollowReport {
-        self.brain_evaluator()
-            .evaluate(weights)
-            .expect("the population fits the creature")
-    }
-
-    /// This generation's evaluation of brains, built once.
+    /// This generation's evaluation of brains, built once (one brain's report:
+    /// `Strategy::evaluate`).
     pub fn brain_evaluator(&self) -> BrainEvaluator {
         BrainEvaluator::new(&self.context()).expect("a run's own context is valid")
     }
