@@ -8,33 +8,18 @@
 // otherwise a better one replaces the last at most every few seconds. After a
 // run (or paused) the slider replays the champion of any generation.
 import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type FromEvolveCoordinator, type ToEvolveCoordinator, type PoolFault, type MemoryFigures } from '../shared/protocol';
-import { FitnessChart } from './chart';
+import { FITNESS_CHART, GenerationChart } from './chart';
 import { ChampionRecord } from './champions';
-import type { ErrorSink } from './error-bar';
-import type { RunOwnership } from './ownership';
-import { startPageWorker } from './page-worker';
 import { RunSaver, type Saving } from './saver';
 import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
 import type { ShowController } from './show';
 import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type SavedRun } from './store';
-import { WatchPacer, watchSteps } from './watch';
+import { ChampionPacing, openSavedRun, RunParts, type RunHost } from './run-panel';
+import { watchSteps } from './watch';
 import { element, fmt } from './dom';
 
-export interface PanelHost {
-  errors: ErrorSink;
-  /** What the scene shows, and the way to change it. */
-  show: ShowController;
-  /** Hears of every frame of the scene: the steps it advanced (watch mode counts them). */
-  onStepped(listener: (steps: number) => void): void;
-  /** Which tab keeps the saved runs. */
-  ownership: RunOwnership;
-  /** The `workers` figure. */
-  setWorkers(n: number): void;
-  /** The settings panel's part of a new run's settings (rates, ranges, drag form; gui.ts). */
-  extraSettings?(): Partial<EvolveSettings>;
-  /** Simulated seconds per step of the scene. */
-  dt: number;
-}
+/** What the panel needs from the page. */
+export type PanelHost = RunHost<EvolveSettings>;
 
 /** What the tests and the benchmark read (`window.__evoswim.evolution()`). */
 export interface EvolutionView {
@@ -106,7 +91,6 @@ export class EvolvePanel {
     generations: element<HTMLInputElement>('evolve-generations'),
     steps: element<HTMLInputElement>('evolve-steps'),
     phaseShift: element<HTMLInputElement>('evolve-phase-shift'),
-    watch: element<HTMLInputElement>('evolve-watch'),
     start: element<HTMLButtonElement>('evolve-start'),
     pause: element<HTMLButtonElement>('evolve-pause'),
     saved: element<HTMLDivElement>('evolve-saved'),
@@ -116,8 +100,6 @@ export class EvolvePanel {
     generation: element('generation'),
     generationsOf: element('generations'),
     best: element('best-fitness'),
-    progress: element<HTMLProgressElement>('evolve-progress'),
-    progressText: element('evolve-progress-text'),
     chart: element('fitness-chart'),
     chartBox: element('evolve-chart-box'),
     status: element('evolve-status'),
@@ -127,16 +109,14 @@ export class EvolvePanel {
     replay: element<HTMLInputElement>('evolve-replay'),
     replayValue: element('evolve-replay-value'),
   };
-  readonly #chart: FitnessChart;
+  readonly #chart: GenerationChart<HistoryPoint>;
   readonly #workers: number;
   readonly #saver: RunSaver<SavedRun>;
-  readonly #pacer: WatchPacer;
+  readonly #parts: RunParts<ToEvolveCoordinator, FromEvolveCoordinator>;
+  readonly #pacing = new ChampionPacing(CHAMPION_EVERY_MS, () => this.#championNow());
   readonly #record = new ChampionRecord();
-  #coordinator: Worker | null = null;
-  /** The champion last handed to the scene, when, and one waiting for its turn (watch mode off). */
-  #championShownAt = -Infinity;
+  /** A champion waiting for its turn in the scene (watch mode off). */
   #championWaiting: { genome: string; note: string } | null = null;
-  #championTimer: ReturnType<typeof setTimeout> | null = null;
   /** The champion the scene shows of this run (so an unchanged one swims on). */
   #championShown: string | null = null;
   #offered: SavedRun | null = null;
@@ -161,8 +141,6 @@ export class EvolvePanel {
     const query = settingsFromQuery(location.search);
     if (query.errors.length) host.errors.show('url', query.errors.join('; '));
     this.#workers = workerCount(query.workers, navigator.hardwareConcurrency);
-    const watch = this.#query.get('watch');
-    if (watch !== null) this.#ui.watch.checked = !/^(0|false|off|no)$/i.test(watch);
     this.#fill(query.settings);
     this.#view = {
       phase: 'idle',
@@ -181,19 +159,24 @@ export class EvolvePanel {
     };
     host.setWorkers(this.#workers);
     this.#saver = new RunSaver<SavedRun>('run', host.ownership, host.errors, () => {}, () => this.#render());
-    this.#pacer = new WatchPacer((generation) => {
-      this.#send({ type: 'evolve-watched', generation });
-      this.#render();
+    this.#parts = new RunParts<ToEvolveCoordinator, FromEvolveCoordinator>(host, {
+      stage: 'evolve',
+      what: 'evolution',
+      makeWorker: () => new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' }),
+      onMessage: (msg) => this.#onMessage(msg),
+      onLost: () => {
+        // A new one is made on the next Evolve or Resume.
+        this.#view.phase = 'idle';
+        this.#resuming = false;
+        this.#pauseAsked = false;
+        this.#render();
+      },
+      watch: (watch) => ({ type: 'evolve-watch', watch }),
+      watched: (generation) => ({ type: 'evolve-watched', generation }),
+      ids: { watch: 'evolve-watch', progress: 'evolve-progress', progressText: 'evolve-progress-text' },
+      render: () => this.#render(),
     });
-    host.onStepped((steps) => {
-      if (host.show.showsRun('evolve')) this.#pacer.stepped(steps);
-    });
-    host.show.onChange(() => {
-      // Nobody watches the run while the scene shows something else: it need not wait.
-      if (!host.show.showsRun('evolve')) this.#pacer.release();
-      this.#render();
-    });
-    this.#chart = new FitnessChart(this.#ui.chart);
+    this.#chart = new GenerationChart(this.#ui.chart, FITNESS_CHART);
     const ui = this.#ui;
     ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
@@ -202,11 +185,6 @@ export class EvolvePanel {
     ui.pause.addEventListener('click', () => this.#togglePause());
     ui.resume.addEventListener('click', () => this.#resume());
     ui.discard.addEventListener('click', () => void this.#discard());
-    ui.watch.addEventListener('change', () => {
-      if (!ui.watch.checked) this.#pacer.release();
-      if (this.#coordinator) this.#send({ type: 'evolve-watch', watch: ui.watch.checked });
-      this.#render();
-    });
     ui.showRun.addEventListener('click', () => this.#showRun());
     ui.replay.addEventListener('input', () => this.#replay(Number(ui.replay.value)));
     host.ownership.onChange((state) => {
@@ -232,8 +210,8 @@ export class EvolvePanel {
       history: [...this.#history],
       champion: this.#champion,
       saving: this.#saver.saving,
-      watch: this.#ui.watch.checked,
-      watching: this.#pacer.waiting,
+      watch: this.#parts.watch.checked,
+      watching: this.#parts.pacer.waiting,
       replay: { generations: this.#record.generations, first: this.#record.first, shown: this.#replayed, enabled: !this.#ui.replay.disabled && !this.#ui.replayBox.hidden },
       shown: this.#host.show.showsRun('evolve'),
     };
@@ -247,32 +225,19 @@ export class EvolvePanel {
 
   /** Opens the store and, while nothing runs here, offers its run. */
   async #open(): Promise<void> {
-    let store;
-    try {
-      store = await openRunStore();
-    } catch (e) {
-      this.#host.errors.show('storage', `Runs will not be saved: IndexedDB is not available (${errorText(e)})`);
-      this.#saver.attach(null);
-      return;
-    }
-    this.#saver.attach(store);
-    if (this.#view.phase !== 'idle') return; // this tab's own run is saved from now on
-    let record: unknown;
-    try {
-      record = await store.load();
-    } catch (e) {
-      this.#host.errors.show('storage', `Could not read the saved run: ${errorText(e)}`);
-      return;
-    }
-    if (record === undefined || this.#view.phase !== 'idle') return;
-    try {
-      this.#offer(parseSavedRun(record));
-      // The URL's settings still win in the form.
-      if (this.#query.size > 0) this.#fill(this.#withQuery(this.#settings));
-    } catch (e) {
-      this.#host.errors.show('storage', `The saved run in this browser is unreadable and was discarded (${errorText(e)})`);
-      await store.clear().catch(() => {});
-    }
+    await openSavedRun<SavedRun>({
+      open: () => openRunStore(),
+      saver: this.#saver,
+      errors: this.#host.errors,
+      words: { one: 'run', many: 'Runs' },
+      idle: () => this.#view.phase === 'idle',
+      parse: parseSavedRun,
+      offer: (run) => {
+        this.#offer(run);
+        // The URL's settings still win in the form.
+        if (this.#query.size > 0) this.#fill(this.#withQuery(this.#settings));
+      },
+    });
   }
 
   /** `base` with the settings the URL names (the URL wins over a saved run's). */
@@ -346,7 +311,7 @@ export class EvolvePanel {
     this.#reset(settings.generations);
     this.#startedAt = performance.now();
     this.#host.show.runStarted('evolve', null, 'Evolving: the first generation is being evaluated…');
-    this.#send({ type: 'evolve-start', settings: { ...settings, ...this.#host.extraSettings?.() }, workers: this.#workers, watch: this.#ui.watch.checked });
+    this.#send({ type: 'evolve-start', settings: { ...settings, ...this.#host.extraSettings?.() }, workers: this.#workers, watch: this.#parts.watch.checked });
   }
 
   #resume(): void {
@@ -358,13 +323,13 @@ export class EvolvePanel {
     this.#endedAt = null;
     this.#resuming = true;
     this.#replayed = null;
-    this.#pacer.reset();
+    this.#parts.pacer.reset();
     this.#championShown = null;
     this.#host.show.runStarted('evolve', run.champion, run.champion ? this.#championNote(run.champion, run.best, 'resuming') : `Resuming at generation ${run.generation}…`);
     this.#championShown = run.champion;
     this.#render();
     this.#ui.status.textContent = `Resuming at generation ${run.generation}…`;
-    this.#send({ type: 'evolve-resume', state: run.state, workers: this.#workers, watch: this.#ui.watch.checked });
+    this.#send({ type: 'evolve-resume', state: run.state, workers: this.#workers, watch: this.#parts.watch.checked });
   }
 
   async #discard(): Promise<void> {
@@ -386,18 +351,15 @@ export class EvolvePanel {
     this.#champion = null;
     this.#championShown = null;
     this.#championWaiting = null;
-    if (this.#championTimer !== null) clearTimeout(this.#championTimer);
-    this.#championTimer = null;
+    this.#pacing.cancel();
     this.#record.clear();
     this.#replayed = null;
-    this.#pacer.reset();
+    this.#parts.pacer.reset();
     this.#pauseAsked = false;
     this.#startedAt = 0;
     this.#endedAt = null;
     Object.assign(this.#view, { generation: 0, generations, best: null, evaluations: 0, saved: null });
-    this.#ui.progress.value = 0;
-    this.#ui.progress.max = 1;
-    this.#ui.progressText.textContent = '0 / 0';
+    this.#parts.progress(0, 0);
   }
 
   #togglePause(): void {
@@ -415,31 +377,11 @@ export class EvolvePanel {
 
   /** A test's hook: pool worker `worker` dies or hangs on its next batch. */
   fault(worker: number, fault: PoolFault): void {
-    if (this.#coordinator) this.#send({ type: 'pool-fault', worker, fault });
+    this.#parts.fault(worker, fault);
   }
 
   #send(msg: ToEvolveCoordinator): void {
-    const worker = this.#coordinator ?? this.#makeCoordinator();
-    if (worker) worker.postMessage(msg);
-  }
-
-  #makeCoordinator(): Worker | null {
-    const worker = startPageWorker<FromEvolveCoordinator>(
-      'evolution',
-      () => new Worker(new URL('../worker/evolve.worker.ts', import.meta.url), { type: 'module', name: 'evolve' }),
-      (message) => this.#host.errors.show('evolve', message),
-      (msg) => this.#onMessage(msg),
-      () => {
-        // A new one is made on the next Evolve or Resume.
-        this.#coordinator = null;
-        this.#view.phase = 'idle';
-        this.#resuming = false;
-        this.#pauseAsked = false;
-        this.#render();
-      },
-    );
-    if (worker) this.#coordinator = worker;
-    return worker;
+    this.#parts.send(msg);
   }
 
   #onMessage(msg: FromEvolveCoordinator): void {
@@ -458,7 +400,7 @@ export class EvolvePanel {
         this.#chart.setHistory(this.#history);
         const best = msg.championEvaluation ? (JSON.parse(msg.championEvaluation) as { fitness: number }).fitness : null;
         this.#view.best = best;
-        this.#progress(msg.evaluated, msg.toEvaluate);
+        this.#parts.progress(msg.evaluated, msg.toEvaluate);
         if (msg.generation > 0) this.#record.record(msg.generation - 1, msg.champion);
         this.#champion = msg.champion;
         this.#newChampion(msg.generation - 1, msg.champion, best, msg.phase);
@@ -492,7 +434,7 @@ export class EvolvePanel {
         this.#view.phase = msg.phase;
         this.#view.generation = msg.generation;
         this.#view.workers = msg.workers;
-        this.#progress(msg.evaluated, msg.toEvaluate);
+        this.#parts.progress(msg.evaluated, msg.toEvaluate);
         this.#render();
         return;
       case 'evolve-error': {
@@ -510,12 +452,6 @@ export class EvolvePanel {
     }
   }
 
-  #progress(evaluated: number, toEvaluate: number): void {
-    this.#ui.progress.max = Math.max(1, toEvaluate);
-    this.#ui.progress.value = evaluated;
-    this.#ui.progressText.textContent = `${evaluated} / ${toEvaluate}`;
-  }
-
   #championNote(genome: string, best: number | null, what: string): string {
     const g = bornIn(genome);
     return `Best so far (${what}): from generation ${g ?? '?'}, fitness ${fmt(best, 3)}.`;
@@ -524,7 +460,7 @@ export class EvolvePanel {
   /** The champion after generation `generation` (0-based; -1: none ended yet) arrived with a snapshot. */
   #newChampion(generation: number, genome: string | null, best: number | null, phase: EvolvePhase): void {
     const show = this.#host.show;
-    const watching = this.#ui.watch.checked && phase === 'running' && generation >= 0;
+    const watching = this.#parts.watch.checked && phase === 'running' && generation >= 0;
     if (genome === null) return;
     const what = phase === 'done' ? 'finished run' : phase === 'paused' ? 'paused' : `generation ${generation}`;
     const note = this.#championNote(genome, best, what);
@@ -536,7 +472,7 @@ export class EvolvePanel {
         } else {
           show.runNote('evolve', `${note} (unchanged)`);
         }
-        this.#pacer.wait(generation, watchSteps(genome, this.#host.dt));
+        this.#parts.pacer.wait(generation, watchSteps(genome, this.#host.dt));
       } else {
         this.#send({ type: 'evolve-watched', generation }); // nobody watches: go on
       }
@@ -549,19 +485,16 @@ export class EvolvePanel {
       this.#championNow();
       return;
     }
-    const wait = this.#championShownAt + CHAMPION_EVERY_MS - performance.now();
-    if (wait <= 0) this.#championNow();
-    else this.#championTimer ??= setTimeout(() => this.#championNow(), wait);
+    this.#pacing.queue();
   }
 
   /** Hands the waiting champion to the scene (if it shows the run). */
   #championNow(): void {
-    if (this.#championTimer !== null) clearTimeout(this.#championTimer);
-    this.#championTimer = null;
+    this.#pacing.cancel();
     const c = this.#championWaiting;
     if (!c) return;
     this.#championWaiting = null;
-    this.#championShownAt = performance.now();
+    this.#pacing.shown();
     if (c.genome === this.#championShown) {
       this.#host.show.runNote('evolve', c.note);
       return;
@@ -637,7 +570,7 @@ export class EvolvePanel {
         return `Press Evolve to run ${v.generations} generations in ${v.workers} worker${v.workers === 1 ? '' : 's'}.${this.#host.ownership.state === 'elsewhere' ? ' Another evoswim tab keeps the saved runs: runs here are not saved.' : ''}`;
       case 'running':
         if (this.#pauseAsked) return 'Pausing: waiting for the evaluations in flight…';
-        if (this.#pacer.waiting !== null) return `Watching generation ${this.#pacer.waiting}'s champion before generation ${v.generation} is evaluated (${v.generation} of ${v.generations} done).${saved}${notSaved}`;
+        if (this.#parts.pacer.waiting !== null) return `Watching generation ${this.#parts.pacer.waiting}'s champion before generation ${v.generation} is evaluated (${v.generation} of ${v.generations} done).${saved}${notSaved}`;
         return `Evaluating generation ${v.generation} (${v.generation} of ${v.generations} done).${saved}${notSaved}${elsewhere}`;
       case 'pausing':
         return 'Pausing: waiting for the evaluations in flight…';

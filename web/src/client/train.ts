@@ -5,35 +5,23 @@
 // swims a full cycle before the next generation, otherwise a better one
 // replaces the last at most every few seconds. Saved as it goes, like stage 1.
 import { assertNever, errorText, type FromTrainCoordinator, type PoolFault, type TrainPhase, type TrainSettings, type ToTrainCoordinator } from '../shared/protocol';
-import type { ErrorSink } from './error-bar';
-import type { RunOwnership } from './ownership';
 import { parseWhole, RANGES } from './settings';
-import { startPageWorker } from './page-worker';
 import { RunSaver, type Saving } from './saver';
 import type { ShowController } from './show';
 import { TRAINING_FORMAT, TRAINING_VERSION, openRunStore, parseSavedTraining, type SavedTraining } from './store';
-import { TrainChart, type TrainPoint } from './train-chart';
-import { WatchPacer, watchSteps } from './watch';
+import { GenerationChart, TRAIN_CHART, type TrainPoint } from './chart';
+import { ChampionPacing, openSavedRun, RunParts, type RunHost } from './run-panel';
+import { watchSteps } from './watch';
 import { element, fmt } from './dom';
 
-export interface TrainHost {
-  errors: ErrorSink;
-  /** What the scene shows, and the way to change it. */
-  show: ShowController;
-  /** Hears of every frame of the scene: the steps it advanced (watch mode counts them). */
-  onStepped(listener: (steps: number) => void): void;
-  ownership: RunOwnership;
+/** What the panel needs from the page: a run's host, and the creature and path to train. */
+export interface TrainHost extends RunHost<TrainSettings> {
   /** The creature to train (genome JSON) and the path (path JSON), or throws a one-line reason. */
   subject(): Promise<{ genome: string; path: string; name: string }>;
   /** Training finished or stopped with this champion: it is the creature to follow from now on. */
   trained(genome: string): void;
   /** Puts this path (path JSON) in the editor: a resumed training's. */
   showPath(path: string): void;
-  setWorkers(n: number): void;
-  /** The settings panel's part of a new training's settings (k1, k2, k3, drag form; gui.ts). */
-  extraSettings?(): Partial<TrainSettings>;
-  /** Simulated seconds per step of the scene. */
-  dt: number;
 }
 
 /** What the tests read (`window.__evoswim.training()`). */
@@ -86,20 +74,16 @@ export class TrainPanel {
     discard: element<HTMLButtonElement>('train-discard'),
     start: element<HTMLButtonElement>('train-start'),
     stop: element<HTMLButtonElement>('train-stop'),
-    progress: element<HTMLProgressElement>('train-progress'),
-    progressText: element('train-progress-text'),
     status: element('train-status'),
     // Shared with stage 1: whichever runs last writes them.
     generation: element('generation'),
     generationsOf: element('generations'),
     best: element('best-fitness'),
-    watch: element<HTMLInputElement>('train-watch'),
     chartBox: element('train-chart-box'),
     showRunBox: element('train-show-run-box'),
     showRun: element<HTMLButtonElement>('train-show-run'),
   };
-  readonly #chart: TrainChart;
-  #worker: Worker | null = null;
+  readonly #chart: GenerationChart<TrainPoint>;
   #run = 0;
   #view: Omit<TrainingView, 'saving' | 'watch' | 'watching' | 'shown'> = {
     phase: 'idle',
@@ -116,7 +100,8 @@ export class TrainPanel {
     champion: null,
   };
   readonly #saver: RunSaver<SavedTraining>;
-  readonly #pacer: WatchPacer;
+  readonly #parts: RunParts<ToTrainCoordinator, FromTrainCoordinator>;
+  readonly #pacing = new ChampionPacing(CHAMPION_EVERY_MS, () => this.#championNow());
   /** The best brain the scene shows of this run (an unchanged one swims on). */
   #championShown: string | null = null;
   /** The saved training on offer. */
@@ -130,17 +115,13 @@ export class TrainPanel {
   #endedAt: number | null = null;
   #starting = false;
   #champion: string | null = null;
-  #championShownAt = -Infinity;
-  #championTimer: ReturnType<typeof setTimeout> | null = null;
   #name = '';
 
   constructor(host: TrainHost, workers: number) {
     this.#host = host;
     this.#workers = workers;
     this.#view.workers = workers;
-    const watch = new URLSearchParams(location.search).get('watch');
-    if (watch !== null) this.#ui.watch.checked = !/^(0|false|off|no)$/i.test(watch);
-    this.#chart = new TrainChart(element('train-chart'));
+    this.#chart = new GenerationChart(element('train-chart'), TRAIN_CHART);
     this.#saver = new RunSaver<SavedTraining>(
       'training',
       host.ownership,
@@ -150,16 +131,19 @@ export class TrainPanel {
       },
       () => this.#render(),
     );
-    this.#pacer = new WatchPacer((generation) => {
-      this.#send({ type: 'train-watched', generation });
-      this.#render();
-    });
-    host.onStepped((steps) => {
-      if (host.show.showsRun('train')) this.#pacer.stepped(steps);
-    });
-    host.show.onChange(() => {
-      if (!host.show.showsRun('train')) this.#pacer.release();
-      this.#render();
+    this.#parts = new RunParts<ToTrainCoordinator, FromTrainCoordinator>(host, {
+      stage: 'train',
+      what: 'training',
+      makeWorker: () => new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' }),
+      onMessage: (msg) => this.#onMessage(msg),
+      onLost: () => {
+        this.#view.phase = 'idle';
+        this.#render();
+      },
+      watch: (watch) => ({ type: 'train-watch', watch }),
+      watched: (generation) => ({ type: 'train-watched', generation }),
+      ids: { watch: 'train-watch', progress: 'train-progress', progressText: 'train-progress-text' },
+      render: () => this.#render(),
     });
     const ui = this.#ui;
     ui.form.addEventListener('submit', (event) => {
@@ -169,11 +153,6 @@ export class TrainPanel {
     ui.stop.addEventListener('click', () => this.#send({ type: 'train-stop' }));
     ui.resume.addEventListener('click', () => this.#resume());
     ui.discard.addEventListener('click', () => void this.#discard());
-    ui.watch.addEventListener('change', () => {
-      if (!ui.watch.checked) this.#pacer.release();
-      if (this.#worker) this.#send({ type: 'train-watch', watch: ui.watch.checked });
-      this.#render();
-    });
     ui.showRun.addEventListener('click', () => {
       const c = this.#champion ?? this.#subject?.genome ?? null;
       this.#championShown = c;
@@ -192,33 +171,15 @@ export class TrainPanel {
   }
 
   async #open(): Promise<void> {
-    let store;
-    try {
-      store = await openRunStore<SavedTraining>(indexedDB, 'stage2');
-    } catch (e) {
-      this.#host.errors.show('storage', `Training will not be saved: IndexedDB is not available (${errorText(e)})`);
-      this.#saver.attach(null);
-      return;
-    }
-    this.#saver.attach(store);
-    if (this.#view.phase !== 'idle') return;
-    let record: unknown;
-    try {
-      record = await store.load();
-    } catch (e) {
-      this.#host.errors.show('storage', `Could not read the saved training: ${errorText(e)}`);
-      return;
-    }
-    if (record === undefined || this.#view.phase !== 'idle') return;
-    let saved: SavedTraining;
-    try {
-      saved = parseSavedTraining(record);
-    } catch (e) {
-      this.#host.errors.show('storage', `The saved training in this browser is unreadable and was discarded (${errorText(e)})`);
-      await store.clear().catch(() => {});
-      return;
-    }
-    this.#offerSaved(saved);
+    await openSavedRun<SavedTraining>({
+      open: () => openRunStore<SavedTraining>(indexedDB, 'stage2'),
+      saver: this.#saver,
+      errors: this.#host.errors,
+      words: { one: 'training', many: 'Training' },
+      idle: () => this.#view.phase === 'idle',
+      parse: parseSavedTraining,
+      offer: (saved) => this.#offerSaved(saved),
+    });
   }
 
   /** Shows a saved training: its chart and figures; unfinished, it can be resumed. */
@@ -252,7 +213,7 @@ export class TrainPanel {
     this.#begin(saved.settings, { genome: saved.genome, path: saved.path, name: saved.name }, saved.champion);
     this.#view.generation = saved.generation;
     this.#showHistory(saved.history);
-    this.#send({ type: 'train-resume', state: saved.state, workers: this.#workers, watch: this.#ui.watch.checked });
+    this.#send({ type: 'train-resume', state: saved.state, workers: this.#workers, watch: this.#parts.watch.checked });
     this.#render();
   }
 
@@ -314,8 +275,8 @@ export class TrainPanel {
       evaluations,
       seconds,
       saving: this.#saver.saving,
-      watch: this.#ui.watch.checked,
-      watching: this.#pacer.waiting,
+      watch: this.#parts.watch.checked,
+      watching: this.#parts.pacer.waiting,
       shown: this.#host.show.showsRun('train'),
     };
   }
@@ -350,7 +311,7 @@ export class TrainPanel {
     if (this.#offer) this.#hideOffer(); // a new run takes the saved one's place
     this.#begin(settings, subject, null);
     this.#showHistory('[]');
-    this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers, watch: this.#ui.watch.checked });
+    this.#send({ type: 'train-start', settings, genome: subject.genome, path: subject.path, workers: this.#workers, watch: this.#parts.watch.checked });
     this.#render();
   }
 
@@ -361,12 +322,12 @@ export class TrainPanel {
     this.#name = subject.name;
     this.#champion = champion;
     Object.assign(this.#view, { phase: 'running', generation: 0, generations: settings.generations, best: null });
-    this.#progress(0, settings.population);
+    this.#parts.progress(0, settings.population);
     // The creature as it is (or its best brain so far) swims the path until a trained brain comes.
-    this.#pacer.reset();
+    this.#parts.pacer.reset();
     this.#championShown = champion ?? subject.genome;
     this.#host.show.runStarted('train', this.#championShown, champion !== null ? `${subject.name} with its best brain so far, resuming.` : `${subject.name} on the path, before training.`);
-    this.#championShownAt = performance.now();
+    this.#pacing.shown();
     this.#asked.clear();
     this.#current = { generation: 0, evaluated: 0 };
     this.#startedAt = performance.now();
@@ -375,28 +336,11 @@ export class TrainPanel {
 
   /** A test's hook: pool worker `worker` dies or hangs on its next batch. */
   fault(worker: number, fault: PoolFault): void {
-    if (this.#worker) this.#send({ type: 'pool-fault', worker, fault });
+    this.#parts.fault(worker, fault);
   }
 
   #send(msg: ToTrainCoordinator): void {
-    const worker = this.#worker ?? this.#make();
-    worker?.postMessage(msg);
-  }
-
-  #make(): Worker | null {
-    const worker = startPageWorker<FromTrainCoordinator>(
-      'training',
-      () => new Worker(new URL('../worker/train.worker.ts', import.meta.url), { type: 'module', name: 'train' }),
-      (message) => this.#host.errors.show('train', message),
-      (msg) => this.#onMessage(msg),
-      () => {
-        this.#worker = null;
-        this.#view.phase = 'idle';
-        this.#render();
-      },
-    );
-    if (worker) this.#worker = worker;
-    return worker;
+    this.#parts.send(msg);
   }
 
   #onMessage(msg: FromTrainCoordinator): void {
@@ -412,14 +356,14 @@ export class TrainPanel {
         this.#count(msg.generation, msg.evaluated, msg.toEvaluate);
         if (msg.phase !== 'running') this.#endedAt ??= performance.now();
         this.#showHistory(msg.history);
-        this.#progress(msg.evaluated, msg.toEvaluate);
+        this.#parts.progress(msg.evaluated, msg.toEvaluate);
         this.#save(msg.phase, msg.state, msg.generation, msg.generations, msg.history, msg.champion);
         const changed = msg.champion !== null && msg.champion !== this.#champion;
         if (msg.champion !== null) this.#champion = msg.champion;
-        if (msg.phase === 'running' && this.#ui.watch.checked && msg.generation > 0 && this.#champion !== null) {
+        if (msg.phase === 'running' && this.#parts.watch.checked && msg.generation > 0 && this.#champion !== null) {
           this.#watchChampion(msg.generation - 1, this.#champion);
         } else if (changed) {
-          this.#queueChampion();
+          this.#pacing.queue();
         }
         if (msg.phase !== 'running') {
           this.#championNow();
@@ -435,7 +379,7 @@ export class TrainPanel {
         this.#view.workers = msg.workers;
         this.#host.setWorkers(msg.workers);
         this.#count(msg.generation, msg.evaluated, msg.toEvaluate);
-        this.#progress(msg.evaluated, msg.toEvaluate);
+        this.#parts.progress(msg.evaluated, msg.toEvaluate);
         this.#ui.generation.textContent = String(msg.generation);
         return;
       case 'train-error':
@@ -458,22 +402,15 @@ export class TrainPanel {
     this.#current = { generation, evaluated };
   }
 
-  #queueChampion(): void {
-    const wait = this.#championShownAt + CHAMPION_EVERY_MS - performance.now();
-    if (wait <= 0) this.#championNow();
-    else this.#championTimer ??= setTimeout(() => this.#championNow(), wait);
-  }
-
   #championNote(): string {
     return `${this.#name} with its best brain so far (generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`;
   }
 
   #championNow(): void {
-    if (this.#championTimer !== null) clearTimeout(this.#championTimer);
-    this.#championTimer = null;
+    this.#pacing.cancel();
     const c = this.#champion;
     if (c === null) return;
-    this.#championShownAt = performance.now();
+    this.#pacing.shown();
     if (c === this.#championShown) {
       this.#host.show.runNote('train', this.#championNote());
       return;
@@ -493,13 +430,7 @@ export class TrainPanel {
     } else {
       show.runNote('train', `${this.#championNote()} (unchanged)`);
     }
-    this.#pacer.wait(generation, watchSteps(genome, this.#host.dt));
-  }
-
-  #progress(evaluated: number, toEvaluate: number): void {
-    this.#ui.progress.max = Math.max(1, toEvaluate);
-    this.#ui.progress.value = evaluated;
-    this.#ui.progressText.textContent = `${evaluated} / ${toEvaluate}`;
+    this.#parts.pacer.wait(generation, watchSteps(genome, this.#host.dt));
   }
 
   #render(): void {
@@ -524,8 +455,8 @@ export class TrainPanel {
           ? 'Starting…'
           : `Press Train to train the creature's brain on the path in ${this.#workers} worker${this.#workers === 1 ? '' : 's'}.`
         : v.phase === 'running'
-          ? this.#pacer.waiting !== null
-            ? `Watching generation ${this.#pacer.waiting}'s best brain before generation ${v.generation} (${v.generation} of ${v.generations} done).${this.#saver.note()}`
+          ? this.#parts.pacer.waiting !== null
+            ? `Watching generation ${this.#parts.pacer.waiting}'s best brain before generation ${v.generation} (${v.generation} of ${v.generations} done).${this.#saver.note()}`
             : `Training generation ${v.generation} of ${v.generations} (lower fitness is better).${this.#saver.note()}${this.#host.show.showsRun('train') ? '' : ' The scene shows another creature.'}`
           : v.phase === 'stopped'
             ? `Stopped at generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
