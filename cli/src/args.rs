@@ -7,6 +7,7 @@ use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use sim_core::physics::integrator::Integrator;
 use sim_core::physics::EngineKind;
 use sim_core::tasks::swim::MAX_STEPS;
+use sim_core::ga::{GENERATIONS_RANGE, POPULATION_RANGE};
 
 pub type Fail = String;
 
@@ -138,10 +139,10 @@ pub struct RunArgs {
     #[arg(long, value_name = "N", value_parser = seed)]
     pub seed: Option<u64>,
     /// Individuals a generation.
-    #[arg(long, value_name = "N", value_parser = whole(2, 10_000))]
+    #[arg(long, value_name = "N", value_parser = whole(POPULATION_RANGE[0], POPULATION_RANGE[1]))]
     pub population: Option<u32>,
     /// Generations [default: 100].
-    #[arg(long, value_name = "N", value_parser = whole(1, 100_000))]
+    #[arg(long, value_name = "N", value_parser = whole(GENERATIONS_RANGE[0], GENERATIONS_RANGE[1]))]
     pub generations: Option<u32>,
     /// Steps of each evaluation.
     #[arg(long, value_name = "N", value_parser = whole(1, MAX_STEPS))]

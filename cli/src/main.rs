@@ -317,7 +317,6 @@ fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
     let ph = sim_core::creature::development::develop(&champion.genotype);
-    let mut best = champion.genotype.clone();
     let made_by = format!(
         "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
         r.settings
@@ -340,15 +339,7 @@ fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
             " --no-cull"
         },
     );
-    best.provenance = Some(serde_json::json!({
-        "made_by": made_by,
-        "engine": sim_core::physics::EngineKind::default().name(),
-        "seed": settings.seed,
-        "settings": settings,
-        "fitness": champion.evaluation.fitness,
-        "distance": champion.evaluation.distance,
-        "generation": champion.generation,
-    }));
+    let best = sim_core::ga::provenance::stage1_champion(&run, &made_by).expect("a finished run has a champion");
     write_file(out, &(best.to_json() + "\n"))?;
     let time = champion.evaluation.steps as f64 * settings.dt as f64;
     Ok(to_json(serde_json::json!({
@@ -490,28 +481,15 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
     generations::run_to_end(&mut run, &pool, &mut bar)?;
     let seconds = start.elapsed().as_secs_f64();
     let champion = run.champion.clone().expect("a finished run has a champion");
-    let mut best = run.champion_genotype().expect("champion");
-    let mut provenance = creature
-        .provenance
-        .clone()
-        .unwrap_or_else(|| serde_json::json!({}));
-    provenance["stage2"] = serde_json::json!({
-        "made_by": format!(
-            "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}{}",
-            a.also_paths.as_ref().map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
-            r.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
-            settings.seed, settings.population, settings.generations, settings.steps,
-            physics_flags(&settings.physics)
-        ),
-        "engine": sim_core::physics::EngineKind::default().name(),
-        "path": path_file,
-        "also_paths": a.also_paths,
-        "settings": settings,
-        "fitness": champion.report.fitness,
-        "generation": champion.generation,
-        "placement": run.placement,
-    });
-    best.provenance = Some(provenance);
+    let made_by = format!(
+        "evoswim train --creature {creature_file} --path {path_file}{}{} --seed {} --population {} --generations {} --steps {}{}",
+        a.also_paths.as_ref().map(|p| format!(" --also-paths {p}")).unwrap_or_default(),
+        r.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
+        settings.seed, settings.population, settings.generations, settings.steps,
+        physics_flags(&settings.physics)
+    );
+    let on = sim_core::ga::provenance::TrainedOn { path: path_file, also_paths: a.also_paths.as_deref() };
+    let best = sim_core::ga::provenance::stage2_champion(&run, creature.provenance.as_ref(), &made_by, on).expect("a finished run has a champion");
     write_file(out, &(best.to_json() + "\n"))?;
     let survivors = run.history.last().map_or(0, |h| h.survivors);
     Ok(to_json(serde_json::json!({

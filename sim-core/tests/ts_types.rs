@@ -116,6 +116,48 @@ fn generate() -> String {
             "number",
             &K_MAX,
         ),
+        constant(
+            "`ga::POPULATION_RANGE`: the population a run may have.",
+            "POPULATION_RANGE",
+            "[number, number]",
+            &sim_core::ga::POPULATION_RANGE,
+        ),
+        constant(
+            "`ga::GENERATIONS_RANGE`: the generations a run may have.",
+            "GENERATIONS_RANGE",
+            "[number, number]",
+            &sim_core::ga::GENERATIONS_RANGE,
+        ),
+        constant(
+            "`swim::MAX_STEPS`: the most steps of one run.",
+            "MAX_STEPS",
+            "number",
+            &sim_core::tasks::swim::MAX_STEPS,
+        ),
+        constant(
+            "`world::DT`: the paper's step (s), of the controllers, the brain, the fitness and the files.",
+            "DT",
+            "number",
+            &sim_core::physics::world::DT,
+        ),
+        constant(
+            "`inspect::OVERLAY_HEADER`: floats before the parts in an overlay buffer (web/src/shared/overlay.ts reads it).",
+            "OVERLAY_HEADER",
+            "number",
+            &sim_core::outputs::inspect::OVERLAY_HEADER,
+        ),
+        constant(
+            "`inspect::PART_FLOATS`: floats per body part in an overlay buffer.",
+            "PART_FLOATS",
+            "number",
+            &sim_core::outputs::inspect::PART_FLOATS,
+        ),
+        constant(
+            "`inspect::DOF_FLOATS`: floats per DOF in an overlay buffer.",
+            "DOF_FLOATS",
+            "number",
+            &sim_core::outputs::inspect::DOF_FLOATS,
+        ),
     ] {
         out.push_str(&c);
         out.push('\n');

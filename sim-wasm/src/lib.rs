@@ -231,17 +231,7 @@ impl Evolution {
 
     /// The best creature so far as genome JSON with provenance, or undefined.
     pub fn champion_genome_json(&self) -> Option<String> {
-        let c = self.0.champion.as_ref()?;
-        let mut g = c.genotype.clone();
-        g.provenance = Some(serde_json::json!({
-            "made_by": "evoswim page, stage 1",
-            "seed": self.0.settings.seed,
-            "settings": self.0.settings,
-            "fitness": c.evaluation.fitness,
-            "distance": c.evaluation.distance,
-            "generation": c.generation,
-        }));
-        Some(g.to_json())
+        sim_core::ga::provenance::stage1_champion(&self.0, "evoswim page, stage 1").map(|g| g.to_json())
     }
 
     /// The best creature's evaluation, `{fitness, distance, steps, outcome}`, or undefined.

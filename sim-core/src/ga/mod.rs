@@ -12,6 +12,7 @@ pub mod evaluation;
 pub mod grafting;
 pub mod graph;
 pub mod mutation;
+pub mod provenance;
 pub mod selection;
 pub mod stage1;
 pub mod stage2;
@@ -21,39 +22,60 @@ pub mod vector;
 use crate::error::InputError;
 use std::cmp::Ordering;
 
-/// The bounds every GA run shares: population 2 to 10,000, 1 to 100,000
-/// generations, and a valid run length and time step.
+/// The population a GA run may have: 2 to 10,000 (the command line's bound too).
+pub const POPULATION_RANGE: [u32; 2] = [2, 10_000];
+/// The generations a GA run may have: 1 to 100,000 (the command line's bound too).
+pub const GENERATIONS_RANGE: [u32; 2] = [1, 100_000];
+
+/// The bounds every GA run shares: `POPULATION_RANGE`, `GENERATIONS_RANGE`, and a
+/// valid run length and time step.
 pub fn check_run(
     population: usize,
     generations: u32,
     steps: u32,
     dt: f32,
 ) -> Result<(), InputError> {
-    if !(2..=10_000).contains(&population) {
+    let [lo, hi] = POPULATION_RANGE;
+    if !(lo as usize..=hi as usize).contains(&population) {
         return Err(InputError::new(
             "population",
-            format!("{population} is out of range [2, 10000]"),
+            format!("{population} is out of range [{lo}, {hi}]"),
         ));
     }
-    if !(1..=100_000).contains(&generations) {
+    let [lo, hi] = GENERATIONS_RANGE;
+    if !(lo..=hi).contains(&generations) {
         return Err(InputError::new(
             "generations",
-            format!("{generations} is out of range [1, 100000]"),
+            format!("{generations} is out of range [{lo}, {hi}]"),
         ));
     }
     crate::tasks::swim::check_steps(steps)?;
     crate::physics::world::check_dt(dt)
 }
 
-/// Puts told results into a generation's slots (any order, any batches), counting
-/// each individual's first evaluation; `check` may refuse a result (its error then
-/// names the individual), and a batch with one refused result is refused whole.
-/// Returns true when every slot is filled.
-pub fn record<T>(
+/// What `tell` checks of any stage's told outcome: its fitness, and the length of
+/// its run (stage 1's evaluation, stage 2's follow report).
+pub trait RunOutcome {
+    fn fitness(&self) -> f64;
+    /// The steps the run took.
+    fn steps(&self) -> u64;
+    /// The run went to its end (was not cut short by a cull or a failure).
+    fn ran_to_the_end(&self) -> bool;
+}
+
+/// Both stages' `tell`: puts told outcomes into a generation's slots (any order,
+/// any batches), counting each individual's first evaluation. An outcome is
+/// refused, its error naming the individual, if its index is outside the
+/// population, its fitness is not finite, or its run's length cannot be one of a
+/// run `length` steps long; a batch with one refused outcome is refused whole.
+/// Returns true when the generation is complete and is to end (never once the
+/// run is `done`).
+pub fn take_outcomes<T: RunOutcome>(
     slots: &mut [Option<T>],
     total: &mut u64,
     results: Vec<(usize, T)>,
-    check: impl Fn(&T) -> Result<(), InputError>,
+    length: u64,
+    done: bool,
 ) -> Result<bool, InputError> {
     for (i, r) in &results {
         if *i >= slots.len() {
@@ -62,7 +84,9 @@ pub fn record<T>(
                 format!("{i} is not in the population"),
             ));
         }
-        check(r).map_err(|e| InputError::new(format!("individual {i} {}", e.field), e.message))?;
+        check_fitness(r.fitness())
+            .and_then(|()| check_length(r.steps(), r.ran_to_the_end(), length))
+            .map_err(|e| InputError::new(format!("individual {i} {}", e.field), e.message))?;
     }
     for (i, r) in results {
         if slots[i].is_none() {
@@ -70,7 +94,7 @@ pub fn record<T>(
         }
         slots[i] = Some(r);
     }
-    Ok(slots.iter().all(|e| e.is_some()))
+    Ok(!done && slots.iter().all(|e| e.is_some()))
 }
 
 /// Refuses a told fitness that is not a finite number. Ranking, roulette and the

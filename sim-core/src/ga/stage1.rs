@@ -67,7 +67,7 @@ impl Default for EvolveSettings {
             population: 100,
             generations: 100,
             steps: 500,
-            dt: 0.05,
+            dt: crate::physics::world::DT,
             phase_shift: false,
             interim_cull: true,
             elite_fraction: 0.2,
@@ -231,21 +231,12 @@ impl Stage1 {
     /// that is not finite, and a run of a length this run's evaluations cannot have
     /// (a complete one of other than `settings.steps` steps, or any of more).
     pub fn tell(&mut self, results: Vec<(usize, Evaluation)>) -> Result<bool, InputError> {
-        let length = u64::from(self.settings.steps);
-        let full = crate::ga::record(
-            &mut self.evaluations,
-            &mut self.total_evaluations,
-            results,
-            |e: &Evaluation| {
-                crate::ga::check_fitness(e.fitness)?;
-                crate::ga::check_length(u64::from(e.steps), e.complete(), length)
-            },
-        )?;
-        if self.is_done() || !full {
-            return Ok(false);
+        let (length, done) = (u64::from(self.settings.steps), self.is_done());
+        let ended = crate::ga::take_outcomes(&mut self.evaluations, &mut self.total_evaluations, results, length, done)?;
+        if ended {
+            self.finish_generation();
         }
-        self.finish_generation();
-        Ok(true)
+        Ok(ended)
     }
 
     fn finish_generation(&mut self) {
@@ -458,4 +449,16 @@ pub fn breed_child(
         random_with_phase(rng, &s.ranges, s.phase_shift),
         Origin::Random,
     )
+}
+
+impl crate::ga::RunOutcome for Evaluation {
+    fn fitness(&self) -> f64 {
+        self.fitness
+    }
+    fn steps(&self) -> u64 {
+        u64::from(self.steps)
+    }
+    fn ran_to_the_end(&self) -> bool {
+        self.complete()
+    }
 }

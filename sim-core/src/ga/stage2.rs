@@ -71,7 +71,7 @@ impl Default for TrainSettings {
             population: 200,
             generations: 100,
             steps: 1000,
-            dt: 0.05,
+            dt: crate::physics::world::DT,
             hidden_factor: 1.0,
             alpha: 0.3,
             heading_limit_body_lengths: crate::tasks::follow::HEADING_LIMIT_BODY_LENGTHS,
@@ -337,21 +337,12 @@ impl Stage2 {
     /// at most that many.
     pub fn tell(&mut self, results: Vec<(usize, FollowReport)>) -> Result<bool, InputError> {
         let paths = 1 + self.extra_paths.len() as u64;
-        let length = u64::from(self.settings.steps) * paths;
-        let full = crate::ga::record(
-            &mut self.evaluations,
-            &mut self.total_evaluations,
-            results,
-            |r: &FollowReport| {
-                crate::ga::check_fitness(r.fitness)?;
-                crate::ga::check_length(u64::from(r.steps), r.group == Group::Survivor, length)
-            },
-        )?;
-        if self.is_done() || !full {
-            return Ok(false);
+        let (length, done) = (u64::from(self.settings.steps) * paths, self.is_done());
+        let ended = crate::ga::take_outcomes(&mut self.evaluations, &mut self.total_evaluations, results, length, done)?;
+        if ended {
+            self.finish_generation();
         }
-        self.finish_generation();
-        Ok(true)
+        Ok(ended)
     }
 
     fn finish_generation(&mut self) {
@@ -521,4 +512,17 @@ fn random_weights(len: usize, sigma: f32, rng: &mut Rng) -> Vec<f32> {
     (0..len)
         .map(|_| (sigma * rng.normal_f32()).clamp(-MAX_WEIGHT, MAX_WEIGHT))
         .collect()
+}
+
+impl crate::ga::RunOutcome for FollowReport {
+    fn fitness(&self) -> f64 {
+        self.fitness
+    }
+    fn steps(&self) -> u64 {
+        u64::from(self.steps)
+    }
+    /// A survivor follows every path to the end; a failure stops early.
+    fn ran_to_the_end(&self) -> bool {
+        self.group == Group::Survivor
+    }
 }

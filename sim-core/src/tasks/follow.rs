@@ -196,7 +196,7 @@ impl Follower {
         let body_length = develop(g).body_length;
         let settings = FollowSettings {
             steps: u32::MAX,
-            dt: 0.05,
+            dt: crate::physics::world::DT,
             heading_limit: HEADING_LIMIT_BODY_LENGTHS * body_length,
             check_until: u32::MAX,
             abort: false,

@@ -3,6 +3,7 @@
 // the form and from the URL (`?seed=1&population=100&generations=100&steps=500
 // &phase_shift=1&workers=2`, which the benchmark uses). Pure, tested in tests/web.
 import type { EvolveSettings } from '../shared/protocol';
+import { GENERATIONS_RANGE, MAX_STEPS, POPULATION_RANGE } from '../shared/core-types';
 
 /** The paper's run: population 100 for 100 generations of 500 steps. */
 export const DEFAULT_SETTINGS: EvolveSettings = { seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false };
@@ -12,9 +13,9 @@ type Whole = 'seed' | 'population' | 'generations' | 'steps';
 /** Inclusive ranges, as the core checks them (the seed: what a JS number holds exactly). */
 export const RANGES: Record<Whole, readonly [number, number]> = {
   seed: [0, Number.MAX_SAFE_INTEGER],
-  population: [2, 10_000],
-  generations: [1, 100_000],
-  steps: [1, 1_000_000],
+  population: POPULATION_RANGE,
+  generations: GENERATIONS_RANGE,
+  steps: [1, MAX_STEPS],
 };
 
 /** Evaluation workers the page will start at most, whatever is asked. */

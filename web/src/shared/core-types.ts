@@ -298,3 +298,24 @@ export const MAX_HEADING_WINDOW: number = 60.0;
 
 /** `stage2::K_MAX`: the largest of equation 11's weights k1, k2, k3. */
 export const K_MAX: number = 100.0;
+
+/** `ga::POPULATION_RANGE`: the population a run may have. */
+export const POPULATION_RANGE: [number, number] = [2, 10000];
+
+/** `ga::GENERATIONS_RANGE`: the generations a run may have. */
+export const GENERATIONS_RANGE: [number, number] = [1, 100000];
+
+/** `swim::MAX_STEPS`: the most steps of one run. */
+export const MAX_STEPS: number = 1000000;
+
+/** `world::DT`: the paper's step (s), of the controllers, the brain, the fitness and the files. */
+export const DT: number = 0.05;
+
+/** `inspect::OVERLAY_HEADER`: floats before the parts in an overlay buffer (web/src/shared/overlay.ts reads it). */
+export const OVERLAY_HEADER: number = 8;
+
+/** `inspect::PART_FLOATS`: floats per body part in an overlay buffer. */
+export const PART_FLOATS: number = 9;
+
+/** `inspect::DOF_FLOATS`: floats per DOF in an overlay buffer. */
+export const DOF_FLOATS: number = 14;

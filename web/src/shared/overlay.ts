@@ -1,15 +1,16 @@
 // Reads the buffer of sim-core's `inspect` module (`Swimmer.overlay()`,
 // `Follower.overlay()`, sent as `PosesMessage.overlay`): what the simulation
 // applied in its last step, for the classroom overlays and Figure 9's plot. The
-// layout is sim-core's `OVERLAY_HEADER`, `PART_FLOATS` and `DOF_FLOATS`; a test
-// (tests/wasm/overlay.test.ts) reads a real buffer through it.
+// layout's sizes are sim-core's `OVERLAY_HEADER`, `PART_FLOATS` and `DOF_FLOATS`,
+// generated into core-types.ts; a test (tests/wasm/overlay.test.ts) reads a real
+// buffer through it.
+//
+// Header: parts, DOFs, brain, time, steps, cycle duration, duration output, cycle phase.
+// Per part: centre xyz, drag force xyz (N), drag torque xyz (N m), world axes.
+// Per DOF: anchor xyz, axis xyz, target angle, angle, part, axis index, held scale, held shift, scale output, phase output.
+import { DOF_FLOATS, OVERLAY_HEADER, PART_FLOATS } from './core-types';
 
-/** Floats before the parts: parts, DOFs, brain, time, steps, cycle duration, duration output, cycle phase. */
-export const OVERLAY_HEADER = 8;
-/** Per part: centre xyz, drag force xyz (N), drag torque xyz (N m), world axes. */
-export const PART_FLOATS = 9;
-/** Per DOF: anchor xyz, axis xyz, target angle, angle, part, axis index, held scale, held shift, scale output, phase output. */
-export const DOF_FLOATS = 14;
+export { DOF_FLOATS, OVERLAY_HEADER, PART_FLOATS };
 
 export type Triple = [number, number, number];
 

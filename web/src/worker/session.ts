@@ -1,6 +1,7 @@
 // The worker's state and its answers to the page, apart from the worker scope so
 // that tests can drive it directly: one Swimmer at a time, freed when replaced.
 import { assertNever, type DragForm, type FromWorker, type ToWorker, type Vec3 } from '../shared/protocol';
+import { DT } from '../shared/core-types';
 
 /** What a session needs of a swimmer (web/src/wasm.ts's `Swimmer`). */
 export interface SwimmerLike {
@@ -50,8 +51,8 @@ export interface SessionDeps {
 export const TRAIL_EVERY = 10;
 /** The whole pose is kept every this many steps, for the strobe picture (Figure 12); a multiple of TRAIL_EVERY. */
 export const STROBE_EVERY = 30;
-/** The follower's step (the core's default dt), for the time shown. */
-const FOLLOW_DT = 0.05;
+/** The follower's step (the core's), for the time shown. */
+const FOLLOW_DT = DT;
 
 /** A follower seen as a swimmer, plus what only following has. */
 interface Body extends SwimmerLike {
