@@ -204,10 +204,9 @@ fn follows(path_name: &str) -> (sim_core::tasks::follow::FollowReport, sim_core:
 
 #[test]
 fn the_shipped_follower_converges_and_follows_paths_it_never_saw() {
-    // The heart's cusp is where it turns off the path and does not come back
-    // (progress about 0.62); what it does there must still be the water's.
-    follows("heart");
-    for name in ["s-curve", "spiral"] {
+    // Issue 7's target on its training paths and on those it never saw, the
+    // heart's near reversal (169 degrees at its lower tip) among them.
+    for name in ["s-curve", "spiral", "heart"] {
         let (_, r) = follows(name);
         assert!(r.progress >= 0.9, "{name}: progress {}", r.progress);
         assert!(
