@@ -1,16 +1,11 @@
 //! The `train` and `follow` commands: deterministic whatever `--threads`, the
 //! contract's fields, and bad paths and brains refused in one line.
+mod common;
+use common::{assert_refused, run, tmp};
 use sim_core::creature::genotype::Genotype;
-use std::process::Command;
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_evoswim")
-}
 
 #[test]
 fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields() {
-    let dir = std::env::temp_dir().join(format!("evoswim-stage2-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
     let creature = format!(
         "{}/../public/creatures/swimmer-seed2.json",
         env!("CARGO_MANIFEST_DIR")
@@ -21,9 +16,8 @@ fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields(
     );
     let mut outs = Vec::new();
     for t in ["1", "2"] {
-        let out = dir.join(format!("f{t}.json"));
-        let o = Command::new(bin())
-            .args([
+        let out = tmp(&format!("f{t}.json"));
+        let o = run(&[
                 "train",
                 "--creature",
                 &creature,
@@ -41,10 +35,8 @@ fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields(
                 t,
                 "--quiet",
                 "--out",
-            ])
-            .arg(&out)
-            .output()
-            .unwrap();
+                out.to_str().unwrap(),
+            ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         for k in [
@@ -62,12 +54,8 @@ fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields(
         outs.push((r["history"].clone(), g.brain));
     }
     assert_eq!(outs[0], outs[1]);
-    let o = Command::new(bin())
-        .args(["follow", "--creature"])
-        .arg(dir.join("f1.json"))
-        .args(["--path", &path, "--steps", "100"])
-        .output()
-        .unwrap();
+    let trained = tmp("f1.json");
+    let o = run(&["follow", "--creature", trained.to_str().unwrap(), "--path", &path, "--steps", "100"]);
     assert!(o.status.success());
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for k in [
@@ -87,13 +75,11 @@ fn train_is_deterministic_across_threads_and_follow_reports_the_contract_fields(
 
 #[test]
 fn bad_paths_and_brains_are_refused() {
-    let dir = std::env::temp_dir().join(format!("evoswim-stage2-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
     let creature = format!(
         "{}/../public/creatures/swimmer-seed2.json",
         env!("CARGO_MANIFEST_DIR")
     );
-    let bad_path = dir.join("bad-path.json");
+    let bad_path = tmp("bad-path.json");
     std::fs::write(
         &bad_path,
         r#"{"format":"evoswim-path","version":1,"points":[[0,0,0]]}"#,
@@ -102,7 +88,7 @@ fn bad_paths_and_brains_are_refused() {
     let mut g: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&creature).unwrap()).unwrap();
     g["brain"] = serde_json::json!({"hidden": 3, "weights": [0.0, 1.0]});
-    let bad_brain = dir.join("bad-brain.json");
+    let bad_brain = tmp("bad-brain.json");
     std::fs::write(&bad_brain, g.to_string()).unwrap();
     let path = format!("{}/../public/paths/spiral.json", env!("CARGO_MANIFEST_DIR"));
     for (args, needle) in [
@@ -140,12 +126,6 @@ fn bad_paths_and_brains_are_refused() {
             "--seed",
         ),
     ] {
-        let o = Command::new(bin()).args(&args).output().unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{err}");
-        assert!(
-            err.starts_with("error: ") && err.lines().count() == 1 && err.contains(needle),
-            "{err}"
-        );
+        assert_refused(&run(&args), needle);
     }
 }

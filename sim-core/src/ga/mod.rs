@@ -53,14 +53,18 @@ pub fn check_run(
     crate::physics::world::check_dt(dt)
 }
 
-/// What `tell` checks of any stage's told outcome: its fitness, and the length of
-/// its run (stage 1's evaluation, stage 2's follow report).
+/// What `tell` checks of a told run: its fitness and its length.
+pub struct Run {
+    pub fitness: f64,
+    /// The steps it took.
+    pub steps: u64,
+    /// It went to its end (was not cut short by a cull or a failure).
+    pub to_the_end: bool,
+}
+
+/// Any stage's told outcome (stage 1's evaluation, stage 2's follow report), as a run.
 pub trait RunOutcome {
-    fn fitness(&self) -> f64;
-    /// The steps the run took.
-    fn steps(&self) -> u64;
-    /// The run went to its end (was not cut short by a cull or a failure).
-    fn ran_to_the_end(&self) -> bool;
+    fn run(&self) -> Run;
 }
 
 /// Both stages' `tell`: puts told outcomes into a generation's slots (any order,
@@ -84,8 +88,9 @@ pub fn take_outcomes<T: RunOutcome>(
                 format!("{i} is not in the population"),
             ));
         }
-        check_fitness(r.fitness())
-            .and_then(|()| check_length(r.steps(), r.ran_to_the_end(), length))
+        let run = r.run();
+        check_fitness(run.fitness)
+            .and_then(|()| check_length(run.steps, run.to_the_end, length))
             .map_err(|e| InputError::new(format!("individual {i} {}", e.field), e.message))?;
     }
     for (i, r) in results {

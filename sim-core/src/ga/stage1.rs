@@ -451,14 +451,9 @@ pub fn breed_child(
     )
 }
 
+/// A complete evaluation went to its end; a culled one or a blow-up stopped early.
 impl crate::ga::RunOutcome for Evaluation {
-    fn fitness(&self) -> f64 {
-        self.fitness
-    }
-    fn steps(&self) -> u64 {
-        u64::from(self.steps)
-    }
-    fn ran_to_the_end(&self) -> bool {
-        self.complete()
+    fn run(&self) -> crate::ga::Run {
+        crate::ga::Run { fitness: self.fitness, steps: u64::from(self.steps), to_the_end: self.complete() }
     }
 }

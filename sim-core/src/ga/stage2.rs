@@ -514,15 +514,9 @@ fn random_weights(len: usize, sigma: f32, rng: &mut Rng) -> Vec<f32> {
         .collect()
 }
 
+/// A survivor follows every path to the end; a failure stops early.
 impl crate::ga::RunOutcome for FollowReport {
-    fn fitness(&self) -> f64 {
-        self.fitness
-    }
-    fn steps(&self) -> u64 {
-        u64::from(self.steps)
-    }
-    /// A survivor follows every path to the end; a failure stops early.
-    fn ran_to_the_end(&self) -> bool {
-        self.group == Group::Survivor
+    fn run(&self) -> crate::ga::Run {
+        crate::ga::Run { fitness: self.fitness, steps: u64::from(self.steps), to_the_end: self.group == Group::Survivor }
     }
 }
