@@ -173,7 +173,6 @@ export class EvolvePanel {
       },
       watch: (watch) => ({ type: 'evolve-watch', watch }),
       watched: (generation) => ({ type: 'evolve-watched', generation }),
-      ids: { watch: 'evolve-watch', progress: 'evolve-progress', progressText: 'evolve-progress-text' },
       render: () => this.#render(),
     });
     this.#chart = new GenerationChart(this.#ui.chart, FITNESS_CHART);

@@ -32,6 +32,7 @@ export interface RunHost<Settings> {
 
 /** A stage's side of the shared parts. */
 export interface RunPartsSpec<To, From> {
+  /** Also the prefix of the panel's ids: `<stage>-watch`, `<stage>-progress`, `<stage>-progress-text`. */
   stage: RunStage;
   /** The coordinator's name in errors: "evolution", "training". */
   what: string;
@@ -43,8 +44,6 @@ export interface RunPartsSpec<To, From> {
   /** The messages that tell the coordinator of the watch box and of a generation watched. */
   watch(on: boolean): To;
   watched(generation: number): To;
-  /** The ids of the watch box and the progress bar with its text. */
-  ids: { watch: string; progress: string; progressText: string };
   /** Something the panel shows changed. */
   render(): void;
 }
@@ -62,9 +61,9 @@ export class RunParts<To, From> {
   constructor(host: RunHost<unknown>, spec: RunPartsSpec<To, From>) {
     this.#host = host;
     this.#spec = spec;
-    this.watch = element<HTMLInputElement>(spec.ids.watch);
-    this.#progress = element<HTMLProgressElement>(spec.ids.progress);
-    this.#progressText = element(spec.ids.progressText);
+    this.watch = element<HTMLInputElement>(`${spec.stage}-watch`);
+    this.#progress = element<HTMLProgressElement>(`${spec.stage}-progress`);
+    this.#progressText = element(`${spec.stage}-progress-text`);
     const watch = new URLSearchParams(location.search).get('watch');
     if (watch !== null) this.watch.checked = !/^(0|false|off|no)$/i.test(watch);
     this.pacer = new WatchPacer((generation) => {

@@ -6,13 +6,13 @@
 // is told to, and reports what the worker says.
 import type { FromWorker, LoadedMessage, PosesMessage, ToWorker, Vec3 } from '../shared/protocol';
 import { assertNever } from '../shared/protocol';
-import { DT as CORE_DT } from '../shared/core-types';
+import { DT } from '../shared/core-types';
 import { FixedStepClock } from './clock';
 import { drive, Playback } from './playback';
 import type { SwimScene } from './scene';
 
 /** Simulated seconds per step, as in the paper and the CLI's default (sim-core's `world::DT`). */
-export const DT = CORE_DT;
+export { DT };
 /** At most this many steps per request: half a second of simulated time. */
 const MAX_STEPS_PER_FRAME = 10;
 

@@ -142,7 +142,6 @@ export class TrainPanel {
       },
       watch: (watch) => ({ type: 'train-watch', watch }),
       watched: (generation) => ({ type: 'train-watched', generation }),
-      ids: { watch: 'train-watch', progress: 'train-progress', progressText: 'train-progress-text' },
       render: () => this.#render(),
     });
     const ui = this.#ui;

@@ -51,9 +51,6 @@ export interface SessionDeps {
 export const TRAIL_EVERY = 10;
 /** The whole pose is kept every this many steps, for the strobe picture (Figure 12); a multiple of TRAIL_EVERY. */
 export const STROBE_EVERY = 30;
-/** The follower's step (the core's), for the time shown. */
-const FOLLOW_DT = DT;
-
 /** A follower seen as a swimmer, plus what only following has. */
 interface Body extends SwimmerLike {
   follower: FollowerLike | null;
@@ -88,7 +85,7 @@ function followerBody(f: FollowerLike): Body {
     poses: () => f.poses(),
     com: () => f.com(),
     steps: () => f.steps(),
-    time: () => f.steps() * FOLLOW_DT,
+    time: () => f.steps() * DT,
     blewUp: () => f.blewUp(),
     fitness: () => {
       const r = JSON.parse(f.reportJson()) as { fitness?: unknown };
