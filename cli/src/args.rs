@@ -425,9 +425,14 @@ fn parse_f32(v: &str, lo: f32, hi: f32) -> Result<f32, Fail> {
     Ok(x)
 }
 
-/// `--physics adaptive|fixed|paper`.
+/// `--physics adaptive|rosenbrock|fixed|paper`.
 fn integrator() -> impl TypedValueParser<Value = Integrator> {
-    let all = [Integrator::Adaptive, Integrator::Fixed, Integrator::Paper];
+    let all = [
+        Integrator::Adaptive,
+        Integrator::Rosenbrock,
+        Integrator::Fixed,
+        Integrator::Paper,
+    ];
     PossibleValuesParser::new(all.map(Integrator::name))
         .map(|name| Integrator::from_name(&name).expect("one of the names listed"))
 }

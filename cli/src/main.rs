@@ -284,6 +284,7 @@ fn physics(a: &PhysicsArgs, base: PhysicsSettings) -> Result<PhysicsSettings, Fa
 fn physics_flags(p: &PhysicsSettings) -> String {
     let mut f = match p.integrator {
         Integrator::Adaptive => String::new(),
+        Integrator::Rosenbrock => " --physics rosenbrock".into(),
         Integrator::Fixed => format!(" --substeps {}", p.substeps),
         Integrator::Paper if p.substeps > 1 => {
             format!(" --physics paper --substeps {}", p.substeps)
@@ -568,7 +569,9 @@ fn cmd_mjcf(a: args::MjcfArgs) -> Result<String, Failure> {
     // is the reference's (`--substeps 50`) unless a count is given.
     let physics = physics(&a.physics, PhysicsSettings::default())?;
     let substeps = match physics.integrator {
-        Integrator::Adaptive => sim_core::physics::world::REFERENCE_SUBSTEPS,
+        Integrator::Adaptive | Integrator::Rosenbrock => {
+            sim_core::physics::world::REFERENCE_SUBSTEPS
+        }
         _ => physics.substeps,
     };
     let timestep = dt / substeps as f32;

@@ -81,6 +81,31 @@ fn every_shipped_creature_converges_and_stays_solid() {
     }
 }
 
+/// The reference is a reference: refined twice as far again (100 equal steps a
+/// step) it moves every shipped creature within 1% of the same distance, so the
+/// default is held to a converged figure, not to one more integrator's.
+#[test]
+fn the_reference_is_itself_converged() {
+    let dir = format!("{}/../public/creatures", env!("CARGO_MANIFEST_DIR"));
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    names.sort();
+    for name in &names {
+        let g = shipped(name);
+        let r50 = run(&g, 500, reference());
+        let r100 = run(&g, 500, PhysicsSettings::default().with_substeps(100));
+        assert!(
+            (r50.distance - r100.distance).abs() <= 0.01 * r100.distance.abs(),
+            "{name}: {} m at 50 substeps, {} m at 100",
+            r50.distance,
+            r100.distance
+        );
+    }
+}
+
 #[test]
 fn random_creatures_converge_and_are_born_solid() {
     for seed in 0..12u64 {

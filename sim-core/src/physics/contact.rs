@@ -17,13 +17,20 @@
 //! We chose our own segment test over parry3d (rapier's geometry crate, in the tree
 //! for the rapier engine): the world needs only capsule against capsule, a few
 //! dozen flops a pair, and the wasm build leaves rapier and parry out.
+use crate::physics::exact::length;
 use glam::{Quat, Vec3};
 
 /// Time constant of a contact's spring (s).
 pub const CONTACT_TIME: f32 = 0.0025;
-/// The share of its radius a part may move in one adaptive physics step, so that
-/// no contact is stepped over (`crate::physics::world`).
+/// How much deeper, as a share of the thinner part's radius, one adaptive physics
+/// step may carry two parts into each other: a step that goes deeper is tried
+/// again shorter (`crate::physics::world`), so a contact begins within a step its
+/// spring can act in.
 pub const STEP_SHARE: f32 = 0.05;
+/// How far, as a share of the thinner part's radius beyond their gap, two parts may
+/// close in one adaptive physics step at most, so that no step carries one through
+/// the other before the check above can see it.
+pub const STEP_REACH: f32 = 1.0;
 /// Overlap (m) over which the contact's damper grows from nothing to full.
 pub const RAMP_DEPTH: f32 = 0.005;
 
@@ -105,13 +112,13 @@ pub fn closest_points(p1: Vec3, q1: Vec3, p2: Vec3, q2: Vec3) -> (Vec3, Vec3) {
 pub fn overlap(a: &Capsule, b: &Capsule) -> Option<(f32, Vec3, Vec3)> {
     // Bounding spheres first: most pairs are far apart.
     let (ca, cb) = ((a.p + a.q) * 0.5, (b.p + b.q) * 0.5);
-    let reach = 0.5 * (a.q - a.p).length() + a.radius + 0.5 * (b.q - b.p).length() + b.radius;
+    let reach = 0.5 * length(a.q - a.p) + a.radius + 0.5 * length(b.q - b.p) + b.radius;
     if (ca - cb).length_squared() >= reach * reach {
         return None;
     }
     let (x, y) = closest_points(a.p, a.q, b.p, b.q);
     let gap = x - y;
-    let d = gap.length();
+    let d = length(gap);
     let depth = a.radius + b.radius - d;
     if depth <= 0.0 {
         return None;

@@ -97,7 +97,48 @@ impl BodyRate {
     }
 }
 
+impl BodyRate {
+    /// `self = base + sum(w_j rates_j)`, every field.
+    pub fn set_sum(&mut self, base: &BodyRate, rates: &[BodyRate], weights: &[f32]) {
+        self.qrot = base.qrot;
+        self.velocity = base.velocity;
+        self.angvel = base.angvel;
+        self.accel = base.accel;
+        self.alpha = base.alpha;
+        self.qd.copy_from_slice(&base.qd);
+        self.qdd.copy_from_slice(&base.qdd);
+        for (k, &w) in rates.iter().zip(weights) {
+            if w == 0.0 {
+                continue;
+            }
+            self.qrot += k.qrot * w;
+            self.velocity += k.velocity * w;
+            self.angvel += k.angvel * w;
+            self.accel += k.accel * w;
+            self.alpha += k.alpha * w;
+            for i in 0..self.qd.len() {
+                self.qd[i] += k.qd[i] * w;
+                self.qdd[i] += k.qdd[i] * w;
+            }
+        }
+    }
+}
+
 impl BodyState {
+    /// A state of no hinges, to hold a place without allocating.
+    pub fn placeholder() -> BodyState {
+        BodyState {
+            root: LinkState {
+                position: Vec3::ZERO,
+                rotation: Quat::IDENTITY,
+                linvel: Vec3::ZERO,
+                angvel: Vec3::ZERO,
+            },
+            q: Vec::new(),
+            qd: Vec::new(),
+        }
+    }
+
     /// `self + h * sum(w_j rate_j)` into `out` (the rotation as a 4-vector, to be
     /// normalised when restored).
     pub fn combined(&self, rates: &[BodyRate], weights: &[f32], h: f32, out: &mut BodyState) {
@@ -188,10 +229,48 @@ struct Scratch {
     a: Spatial,
 }
 
+/// What `update_kinematics` may skip for a link: terms that are exactly zero or
+/// one, so skipping them gives the same bits (a virtual link's second and third
+/// hinge sit at the joint centre with an identity frame and no offset).
+#[derive(Clone, Copy, Debug)]
+struct Shape {
+    /// The hinge axis as 0 x, 1 y, 2 z when it is exactly that unit vector.
+    basis: Option<usize>,
+    identity_frame: bool,
+    zero_anchor: bool,
+    zero_offset: bool,
+}
+
+impl Shape {
+    fn of(l: &LinkSpec) -> Shape {
+        Shape {
+            basis: Vec3::AXES.iter().position(|a| *a == l.axis),
+            identity_frame: l.frame == Quat::IDENTITY,
+            zero_anchor: l.anchor == Vec3::ZERO,
+            zero_offset: l.offset == Vec3::ZERO,
+        }
+    }
+}
+
+/// `r * Quat::from_axis_angle(axis, angle)` for a unit basis axis (0 x, 1 y, 2 z),
+/// written without the products by zero: the very bits of glam's `mul_quat`
+/// (every dropped term is an exact zero added to a nonzero sum).
+#[inline]
+fn turned_about_basis(r: Quat, basis: usize, angle: f32) -> Quat {
+    let (s, c) = libm::sincosf(angle * 0.5);
+    let (x0, y0, z0, w0) = (r.x, r.y, r.z, r.w);
+    match basis {
+        0 => Quat::from_xyzw(w0 * s + x0 * c, y0 * c + z0 * s, -(y0 * s) + z0 * c, w0 * c - x0 * s),
+        1 => Quat::from_xyzw(x0 * c - z0 * s, w0 * s + y0 * c, x0 * s + z0 * c, w0 * c - y0 * s),
+        _ => Quat::from_xyzw(x0 * c + y0 * s, -(x0 * s) + y0 * c, w0 * s + z0 * c, w0 * c - z0 * s),
+    }
+}
+
 /// A free-floating tree of hinged rigid links.
 #[derive(Clone)]
 pub struct Articulation {
     links: Vec<LinkSpec>,
+    shapes: Vec<Shape>,
     /// Hinge angles and rates (index 0, the root, unused).
     q: Vec<f32>,
     qd: Vec<f32>,
@@ -247,6 +326,7 @@ impl Articulation {
             springs: vec![Spring::default(); n],
             external: vec![(Vec3::ZERO, Vec3::ZERO); n],
             scratch: vec![blank; n],
+            shapes: links.iter().map(Shape::of).collect(),
             links,
         };
         a.update_kinematics();
@@ -330,13 +410,29 @@ impl Articulation {
     fn update_kinematics(&mut self) {
         self.states[0] = self.root;
         for i in 1..self.links.len() {
-            let l = &self.links[i];
+            let (l, shape) = (&self.links[i], self.shapes[i]);
             let p = self.states[l.parent.unwrap_or(0)];
-            let joint_rot = p.rotation * l.frame;
-            let point = p.position + p.rotation * l.anchor;
+            let joint_rot = if shape.identity_frame {
+                p.rotation
+            } else {
+                p.rotation * l.frame
+            };
+            let point = if shape.zero_anchor {
+                p.position
+            } else {
+                p.position + p.rotation * l.anchor
+            };
             let axis = joint_rot * l.axis;
-            let rotation = normalize(joint_rot * Quat::from_axis_angle(l.axis, self.q[i]));
-            let position = point + rotation * l.offset;
+            let turned = match shape.basis {
+                Some(b) => turned_about_basis(joint_rot, b, self.q[i]),
+                None => joint_rot * Quat::from_axis_angle(l.axis, self.q[i]),
+            };
+            let rotation = normalize(turned);
+            let position = if shape.zero_offset {
+                point
+            } else {
+                point + rotation * l.offset
+            };
             let angvel = p.angvel + axis * self.qd[i];
             let linvel = p.linvel
                 + p.angvel.cross(position - p.position)
@@ -386,6 +482,13 @@ impl Articulation {
         root.rotation = normalize(from_scaled_axis(root.angvel * dt) * root.rotation);
         self.update_kinematics();
         true
+    }
+
+    /// `snapshot` into `out`, which has this body's length (no allocation).
+    pub fn snapshot_into(&self, out: &mut BodyState) {
+        out.root = self.root;
+        out.q.copy_from_slice(&self.q);
+        out.qd.copy_from_slice(&self.qd);
     }
 
     /// The state the integrator advances.
@@ -509,7 +612,13 @@ impl Articulation {
             let r = st.position - o;
             let v = Spatial::new(st.angvel, st.linvel - st.angvel.cross(r));
             let rot = Mat3::from_quat(st.rotation);
-            let ic = rot * Mat3::from_diagonal(l.inertia) * rot.transpose();
+            // rot * diag(I) column by column: the bits of the full product.
+            let scaled = Mat3::from_cols(
+                rot.x_axis * l.inertia.x,
+                rot.y_axis * l.inertia.y,
+                rot.z_axis * l.inertia.z,
+            );
+            let ic = scaled * rot.transpose();
             let inertia = Inertia::rigid(l.mass, r, ic);
             let (f, t) = self.external[i];
             let f_ext = Spatial::new(t + r.cross(f), f);
@@ -578,9 +687,107 @@ impl Articulation {
     }
 }
 
+/// The body's answer to hinge torques alone at one pose, with an extra inertia
+/// `A_i` on every hinge: `x = (M + diag(A))^-1 tau`, M the joint-space mass matrix
+/// of that pose (root included, free). It is the linear solve of a linearly
+/// implicit step (`crate::physics::world`, the Rosenbrock-W steps): the hinges'
+/// stiff springs and dampers folded into the ABA as an armature `h g c + (h g)^2 k`,
+/// as PhysX's reduced-coordinate articulations fold an implicit drive into the
+/// joint response. Factorised once per step (passes 2's inertias), then each
+/// solve is one inward pass of forces and one outward pass of accelerations,
+/// with no kinematics.
+#[derive(Clone, Debug, Default)]
+pub struct HingeResponse {
+    /// The pose's motion subspaces and rigid inertias (from the last `derivative`).
+    s: Vec<Spatial>,
+    rigid: Vec<Inertia>,
+    /// The factorisation: `U = IA s`, `D = s^T U + A`, and the root's IA.
+    u: Vec<Spatial>,
+    d: Vec<f32>,
+    root: Option<Inertia>,
+    /// Work space of a solve.
+    pa: Vec<Spatial>,
+    a: Vec<Spatial>,
+    uu: Vec<f32>,
+}
+
+impl HingeResponse {
+    pub fn new(links: usize) -> HingeResponse {
+        HingeResponse {
+            s: vec![Spatial::ZERO; links],
+            rigid: vec![Inertia::rigid(0.0, Vec3::ZERO, Mat3::ZERO); links],
+            u: vec![Spatial::ZERO; links],
+            d: vec![0.0; links],
+            root: None,
+            pa: vec![Spatial::ZERO; links],
+            a: vec![Spatial::ZERO; links],
+            uu: vec![0.0; links],
+        }
+    }
+}
+
+impl Articulation {
+    /// Keeps the pose of the last `derivative` (its subspaces and rigid inertias)
+    /// in `r`, to factorise with `factor`.
+    pub fn capture_pose(&self, r: &mut HingeResponse) {
+        for (i, sc) in self.scratch.iter().enumerate() {
+            r.s[i] = sc.s;
+            r.rigid[i] = sc.rigid;
+        }
+    }
+
+    /// Factorises `M + diag(armature)` at the pose captured in `r` (index = link;
+    /// the root's ignored). False if the root's inertia cannot be inverted.
+    pub fn factor(&self, r: &mut HingeResponse, armature: &[f32]) -> bool {
+        let n = self.links.len();
+        let mut ia = std::mem::take(&mut r.rigid);
+        let rigid = ia.clone();
+        for i in (1..n).rev() {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let u = ia[i].apply(r.s[i]);
+            let d = r.s[i].dot(u) + armature[i];
+            r.u[i] = u;
+            r.d[i] = d;
+            let child = ia[i].minus_outer(u, d);
+            ia[parent].add(&child);
+        }
+        let ok = ia[0].solve(Spatial::ZERO).is_some() && r.d[1..].iter().all(|d| *d > 0.0);
+        r.root = ok.then_some(ia[0]);
+        r.rigid = rigid;
+        ok
+    }
+
+    /// `x = (M + diag(A))^-1 tau` from the factorisation in `r`: the hinges'
+    /// accelerations into `qdd` (index = link) and the root's spatial acceleration
+    /// (about the root's centre, world axes) returned. `None` without a factorisation.
+    pub fn respond(&self, r: &mut HingeResponse, tau: &[f32], qdd: &mut [f32]) -> Option<Spatial> {
+        let n = self.links.len();
+        let root = r.root?;
+        r.pa.fill(Spatial::ZERO);
+        for i in (1..n).rev() {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let u = tau[i] - r.s[i].dot(r.pa[i]);
+            r.uu[i] = u;
+            let pa = r.pa[i] + r.u[i].scale(u / r.d[i]);
+            r.pa[parent] += pa;
+        }
+        let a0 = root.solve(Spatial::ZERO - r.pa[0])?;
+        r.a[0] = a0;
+        for i in 1..n {
+            let parent = self.links[i].parent.unwrap_or(0);
+            let a = r.a[parent];
+            let x = (r.uu[i] - r.u[i].dot(a)) / r.d[i];
+            qdd[i] = x;
+            r.a[i] = a + r.s[i].scale(x);
+        }
+        Some(a0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec4;
 
     /// A chain of `n` unit rods along z on x hinges (alternating with y).
     fn chain(n: usize) -> Vec<LinkSpec> {
@@ -622,6 +829,80 @@ mod tests {
             l += ic * s.angvel + s.position.cross(s.linvel * spec.mass);
         }
         (p, l)
+    }
+
+    /// Pseudo-random floats in [-1, 1) (an LCG: the test needs no seed source).
+    fn floats(n: usize) -> Vec<f32> {
+        let mut x = 0x2545_f491_u32;
+        (0..n)
+            .map(|_| {
+                x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                (x >> 8) as f32 / (1u32 << 23) as f32 - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_shortcuts_give_glams_very_bits() {
+        let v = floats(8000);
+        for c in v.chunks_exact(8) {
+            let r = crate::physics::exact::normalize(Quat::from_xyzw(c[0], c[1], c[2], c[3]));
+            let angle = 4.0 * c[4];
+            for (b, axis) in Vec3::AXES.iter().enumerate() {
+                let want = r * Quat::from_axis_angle(*axis, angle);
+                let got = turned_about_basis(r, b, angle);
+                assert_eq!(
+                    Vec4::from(want).to_array().map(f32::to_bits),
+                    Vec4::from(got).to_array().map(f32::to_bits),
+                    "{r:?} about {b} by {angle}"
+                );
+            }
+            let rot = Mat3::from_quat(r);
+            let d = Vec3::new(c[5].abs(), c[6].abs(), c[7].abs());
+            let want = rot * Mat3::from_diagonal(d);
+            let got = Mat3::from_cols(rot.x_axis * d.x, rot.y_axis * d.y, rot.z_axis * d.z);
+            assert_eq!(
+                want.to_cols_array().map(f32::to_bits),
+                got.to_cols_array().map(f32::to_bits)
+            );
+        }
+    }
+
+    #[test]
+    fn the_hinge_response_is_the_abas_answer_to_torques_alone() {
+        // At rest, with no external force, the ABA's accelerations under hinge
+        // torques are M^-1 tau; the response with no armature must say the same,
+        // and with an armature A on one hinge (M + A)^-1 tau.
+        let mut a = Articulation::new(chain(4), Vec3::new(0.1, 0.2, 0.3), Quat::from_rotation_y(0.4));
+        a.q[1] = 0.3;
+        a.q[2] = -0.5;
+        a.q[3] = 0.8;
+        a.update_kinematics();
+        let tau = [0.0, 1.5, -0.7, 0.4];
+        let mut rate = BodyRate::zero(4);
+        assert!(a.derivative(&tau, &mut rate));
+        let mut r = HingeResponse::new(4);
+        a.capture_pose(&mut r);
+        assert!(a.factor(&mut r, &[0.0; 4]));
+        let mut qdd = [0.0; 4];
+        let a0 = a.respond(&mut r, &tau, &mut qdd).unwrap();
+        for i in 1..4 {
+            assert!((qdd[i] - rate.qdd[i]).abs() < 1e-4 * (1.0 + rate.qdd[i].abs()), "{i}");
+        }
+        assert!((a0.ang - rate.alpha).length() < 1e-4);
+        // An armature on hinge 2 slows that hinge: (M + A) x = tau with x from the
+        // response, checked through M's own answer: M x = tau - A x.
+        let arm = [0.0, 0.0, 2.0, 0.0];
+        assert!(a.factor(&mut r, &arm));
+        let mut x = [0.0; 4];
+        a.respond(&mut r, &tau, &mut x).unwrap();
+        let rest: Vec<f32> = (0..4).map(|i| tau[i] - arm[i] * x[i]).collect();
+        assert!(a.factor(&mut r, &[0.0; 4]));
+        let mut y = [0.0; 4];
+        a.respond(&mut r, &rest, &mut y).unwrap();
+        for i in 1..4 {
+            assert!((x[i] - y[i]).abs() < 1e-4 * (1.0 + x[i].abs()), "{i}: {} vs {}", x[i], y[i]);
+        }
     }
 
     #[test]

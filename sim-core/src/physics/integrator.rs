@@ -45,6 +45,114 @@ pub const BOGACKI_SHAMPINE: Tableau = Tableau {
     order: 3.0,
 };
 
+/// ROS34PW2 (J. Rang and L. Angermann, "New Rosenbrock W-methods of order 3 for
+/// partial differential algebraic equations of index 1", BIT 45, 2005): a
+/// linearly implicit Runge-Kutta method of four stages, third order whatever
+/// matrix stands in for the Jacobian (a W-method), with an embedded second-order
+/// solution, L-stable and stiffly accurate. In the k form,
+/// `(I - h g J) k_i = h f(y0 + sum a_ij k_j) + h J sum gamma_ij k_j`,
+/// `y1 = y0 + sum b_i k_i`.
+pub struct Rosenbrock {
+    pub gamma: f64,
+    pub a: [[f64; 4]; 4],
+    /// The strictly lower part of the stage table Gamma (its diagonal is `gamma`).
+    pub g: [[f64; 4]; 4],
+    pub b: [f64; 4],
+    pub b_hat: [f64; 4],
+    /// The order of the embedded solution plus one: the error shrinks as h^order.
+    pub order: f32,
+}
+
+pub const ROS34PW2: Rosenbrock = Rosenbrock {
+    gamma: 4.358_665_215_084_590e-1,
+    a: [
+        [0.0, 0.0, 0.0, 0.0],
+        [8.717_330_430_169_180e-1, 0.0, 0.0, 0.0],
+        [8.445_706_001_536_942e-1, -1.129_906_423_648_418e-1, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ],
+    g: [
+        [0.0, 0.0, 0.0, 0.0],
+        [-8.717_330_430_169_180e-1, 0.0, 0.0, 0.0],
+        [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, 0.0, 0.0],
+        [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 5.452_602_553_351_021e-1, 0.0],
+    ],
+    b: [
+        2.421_238_070_609_535e-1,
+        -1.223_250_583_904_515,
+        1.545_260_255_335_102,
+        4.358_665_215_084_590e-1,
+    ],
+    b_hat: [
+        3.781_090_314_581_937e-1,
+        -9.604_229_221_242_318e-2,
+        0.5,
+        2.179_332_607_542_295e-1,
+    ],
+    order: 3.0,
+};
+
+/// A Rosenbrock method in the variables `u_i = sum_j Gamma_ij k_j` (Hairer and
+/// Wanner, "Solving ODEs II", IV.7), which need no product of J with a vector:
+/// `(1/(h g) - J) u_i = f(y0 + sum a_ij u_j) + sum (c_ij / h) u_j`,
+/// `y1 = y0 + sum m_i u_i`. All in `f32`, computed from the `f64` table by the
+/// same arithmetic on every target.
+pub struct RosenbrockU {
+    pub gamma: f32,
+    /// Each stage's time, as a fraction of the step.
+    pub c: [f32; 4],
+    pub a: [[f32; 4]; 4],
+    pub cc: [[f32; 4]; 4],
+    pub m: [f32; 4],
+    pub m_hat: [f32; 4],
+    /// The k form's `a` and `b`, for quantities the implicit part does not touch
+    /// (the momentum laws' centre of mass: `crate::physics::world`).
+    pub a_k: [[f32; 4]; 4],
+    pub b_k: [f32; 4],
+    pub order: f32,
+}
+
+impl Rosenbrock {
+    /// The method in the `u` variables.
+    pub fn transformed(&self) -> RosenbrockU {
+        // Gamma^-1 by forward substitution (Gamma lower triangular, diagonal gamma).
+        let mut gi = [[0.0f64; 4]; 4];
+        for i in 0..4 {
+            gi[i][i] = 1.0 / self.gamma;
+            for j in 0..i {
+                let mut s = 0.0;
+                for k in j..i {
+                    s += self.g[i][k] * gi[k][j];
+                }
+                gi[i][j] = -s / self.gamma;
+            }
+        }
+        let mut out = RosenbrockU {
+            gamma: self.gamma as f32,
+            c: [0.0; 4],
+            a: [[0.0; 4]; 4],
+            cc: [[0.0; 4]; 4],
+            m: [0.0; 4],
+            m_hat: [0.0; 4],
+            a_k: [[0.0; 4]; 4],
+            b_k: [0.0; 4],
+            order: self.order,
+        };
+        for i in 0..4 {
+            out.c[i] = self.a[i].iter().sum::<f64>() as f32;
+            for j in 0..i {
+                out.a[i][j] = (j..i).map(|k| self.a[i][k] * gi[k][j]).sum::<f64>() as f32;
+                out.cc[i][j] = -gi[i][j] as f32;
+                out.a_k[i][j] = self.a[i][j] as f32;
+            }
+            out.m[i] = (i..4).map(|k| self.b[k] * gi[k][i]).sum::<f64>() as f32;
+            out.m_hat[i] = (i..4).map(|k| self.b_hat[k] * gi[k][i]).sum::<f64>() as f32;
+            out.b_k[i] = self.b[i] as f32;
+        }
+        out
+    }
+}
+
 /// How a step of `dt` is integrated.
 #[cfg_attr(feature = "ts", derive(ts_rs::TS))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
@@ -53,6 +161,10 @@ pub enum Integrator {
     /// Bogacki-Shampine steps, their size chosen from the error estimate. The default.
     #[default]
     Adaptive,
+    /// Linearly implicit ROS34PW2 steps, their size chosen from the error estimate,
+    /// the motors' and joint stops' springs and dampers implicit. Measured against
+    /// the default (docs/model.md, "The physics step"), kept for comparison.
+    Rosenbrock,
     /// `substeps` equal Bogacki-Shampine steps (`--substeps K`; 50 is the reference).
     Fixed,
     /// The paper's: one semi-implicit Euler step per `substeps`-th of `dt`, the
@@ -66,6 +178,7 @@ impl Integrator {
     pub fn name(self) -> &'static str {
         match self {
             Integrator::Adaptive => "adaptive",
+            Integrator::Rosenbrock => "rosenbrock",
             Integrator::Fixed => "fixed",
             Integrator::Paper => "paper",
         }
@@ -74,6 +187,7 @@ impl Integrator {
     pub fn from_name(name: &str) -> Option<Integrator> {
         match name {
             "adaptive" => Some(Integrator::Adaptive),
+            "rosenbrock" => Some(Integrator::Rosenbrock),
             "fixed" => Some(Integrator::Fixed),
             "paper" => Some(Integrator::Paper),
             _ => None,

@@ -32,7 +32,9 @@ use crate::creature::genotype::Genotype;
 use crate::physics::mass::Muscle;
 use crate::physics::contact::{self, Capsule, Pair};
 use crate::physics::featherstone::{BodyRate, BodyState};
-use crate::physics::integrator::{self, Integrator, Stages, BOGACKI_SHAMPINE};
+use crate::physics::exact;
+use crate::physics::featherstone::HingeResponse;
+use crate::physics::integrator::{self, Integrator, RosenbrockU, Stages, BOGACKI_SHAMPINE, ROS34PW2};
 use crate::physics::{Engine, EngineKind, Skeleton};
 use crate::creature::table1::{BLOW_UP_SPEED, WATER_DENSITY};
 use glam::{Quat, Vec3};
@@ -121,7 +123,11 @@ impl WorldSettings {
     /// Physics steps a step: the fixed count, or `None` where adaptive.
     pub fn fixed_substeps(&self) -> Option<u32> {
         match self.integrator {
-            Integrator::Adaptive if self.engine == EngineKind::Featherstone => None,
+            Integrator::Adaptive | Integrator::Rosenbrock
+                if self.engine == EngineKind::Featherstone =>
+            {
+                None
+            }
             _ => Some(self.substeps.max(1)),
         }
     }
@@ -268,6 +274,31 @@ struct Work {
     /// Per part: external force and torque of the evaluation under way.
     external: Vec<(Vec3, Vec3)>,
     capsules: Vec<Capsule>,
+    /// The linearly implicit steps' (`Integrator::Adaptive`): the method, its
+    /// stages' `u`, the derivative at the start and at a stage, their sum.
+    ros: RosenbrockU,
+    u: Vec<BodyRate>,
+    f0: BodyRate,
+    f: BodyRate,
+    r: BodyRate,
+    /// Per link: the stiffness and damping of its hinge's springs (motor, stop)
+    /// at the step's start, d tau / d q and -d tau / d q'; the armature they make.
+    jac: Vec<(f32, f32)>,
+    armature: Vec<f32>,
+    tau: Vec<f32>,
+    qdd: Vec<f32>,
+    response: HingeResponse,
+    /// The state a physics step starts from.
+    y0: BodyState,
+    /// Each pair's overlap at the start of the physics step (`contact_step`).
+    depths: Vec<f32>,
+    /// The deepest overlap the stages of the physics step under way saw: counted
+    /// in `max_penetration` once the step is accepted (a rejected step never
+    /// happened).
+    stage_depth: f32,
+    /// The derivative at the start (`f0`, with `jac` and the pose in `response`)
+    /// is that of the step about to be tried.
+    f0_valid: bool,
 }
 
 /// One creature swimming in its own world, stepped with a fixed time step.
@@ -426,11 +457,26 @@ impl Swimmer {
         let work = match &engine {
             Engine::Featherstone(f) if settings.integrator != Integrator::Paper => {
                 let like = f.articulation().snapshot();
+                let links = like.q.len();
                 Some(Work {
                     stages: Stages::new(&like, BOGACKI_SHAMPINE.c.len()),
                     forces: vec![(Vec3::ZERO, Vec3::ZERO); BOGACKI_SHAMPINE.c.len()],
                     external: vec![(Vec3::ZERO, Vec3::ZERO); n],
                     capsules: Vec::with_capacity(n),
+                    ros: ROS34PW2.transformed(),
+                    u: (0..4).map(|_| BodyRate::zero(links)).collect(),
+                    f0: BodyRate::zero(links),
+                    f: BodyRate::zero(links),
+                    r: BodyRate::zero(links),
+                    jac: vec![(0.0, 0.0); links],
+                    armature: vec![0.0; links],
+                    tau: vec![0.0; links],
+                    qdd: vec![0.0; links],
+                    response: HingeResponse::new(links),
+                    f0_valid: false,
+                    y0: like.clone(),
+                    depths: Vec::new(),
+                    stage_depth: 0.0,
                 })
             }
             _ => None,
@@ -776,9 +822,24 @@ impl Swimmer {
         phase: f32,
         out: &mut BodyRate,
     ) -> Option<(Vec3, Vec3, f32)> {
+        self.stage_with(work, y, t, phase, out, false)
+    }
+
+    /// As `stage`; with `record`, also each hinge's spring stiffness and damping
+    /// here into `work.jac` (what the linearly implicit steps take implicitly).
+    fn stage_with(
+        &mut self,
+        work: &mut Work,
+        y: &BodyState,
+        t: f32,
+        phase: f32,
+        out: &mut BodyRate,
+        record: bool,
+    ) -> Option<(Vec3, Vec3, f32)> {
         let fb = self.engine.featherstone_mut();
         fb.articulation_mut().restore(y);
         let forces = self.stage_forces(work, t, phase);
+        let jac = &mut work.jac;
         let Swimmer {
             engine,
             motors,
@@ -797,10 +858,17 @@ impl Swimmer {
             };
             let scale = d / first_inertia[link];
             let mut tau = 0.0;
+            let (mut kq, mut kqd) = (0.0, 0.0);
             if let Some(m) = motors.get(h) {
                 let bound = m.stiffness * m.reach;
-                tau += (m.stiffness * scale * (targets[h] - q)).clamp(-bound, bound)
-                    - m.damping * scale * qd;
+                let spring = m.stiffness * scale * (targets[h] - q);
+                tau += spring.clamp(-bound, bound) - m.damping * scale * qd;
+                if record {
+                    if spring.abs() < bound {
+                        kq += m.stiffness * scale;
+                    }
+                    kqd += m.damping * scale;
+                }
             }
             if let Some(s) = &stops[h] {
                 let over = if q > s.max {
@@ -814,7 +882,16 @@ impl Swimmer {
                     let ramp = (over.abs() / STOP_RAMP).min(1.0);
                     let into = if over > 0.0 { qd.max(0.0) } else { qd.min(0.0) };
                     tau -= (s.stiffness * over + s.damping * ramp * into) * scale;
+                    if record {
+                        kq += s.stiffness * scale;
+                        if into != 0.0 {
+                            kqd += s.damping * ramp * scale;
+                        }
+                    }
                 }
+            }
+            if record {
+                jac[link] = (kq, kqd);
             }
             tau
         };
@@ -839,7 +916,7 @@ impl Swimmer {
         let tab = &BOGACKI_SHAMPINE;
         let dur = self.cycle_duration();
         let mut k = std::mem::take(&mut work.stages.k);
-        let mut stage = std::mem::replace(&mut work.stages.stage, y0.clone());
+        let mut stage = std::mem::replace(&mut work.stages.stage, BodyState::placeholder());
         let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
         let mut com_v = Vec3::ZERO;
         let mut ok = true;
@@ -860,7 +937,7 @@ impl Swimmer {
                 ) {
                     Some((f, tq, depth)) => {
                         work.forces[i] = (f, tq);
-                        self.max_penetration = self.max_penetration.max(depth);
+                        work.stage_depth = work.stage_depth.max(depth);
                     }
                     None => {
                         ok = false;
@@ -878,10 +955,10 @@ impl Swimmer {
             torque += work.forces[i].1 * tab.b[i];
         }
         let result = if ok {
-            let mut next = std::mem::replace(&mut work.stages.next, y0.clone());
+            let mut next = std::mem::replace(&mut work.stages.next, BodyState::placeholder());
             y0.combined(&k, tab.b, h, &mut next);
             let err = if tol > 0.0 {
-                let mut emb = std::mem::replace(&mut work.stages.embedded, y0.clone());
+                let mut emb = std::mem::replace(&mut work.stages.embedded, BodyState::placeholder());
                 y0.combined(&k, tab.b_hat, h, &mut emb);
                 let e = integrator::error_norm(&next, &emb, tol);
                 work.stages.embedded = emb;
@@ -901,6 +978,139 @@ impl Swimmer {
         result
     }
 
+    /// One linearly implicit ROS34PW2 step of `h` from the engine's state at time `t`
+    /// (`integrator::ROS34PW2`, in the `u` variables): the motors' and the joint
+    /// stops' springs and dampers are taken implicitly, their stiffness and damping
+    /// at the step's start folded into the ABA as each hinge's armature
+    /// (`featherstone::HingeResponse`), so that the step is no longer bound to the
+    /// muscle's time constant; drag and contacts stay explicit. As a W-method it is
+    /// third order whatever stands in for the Jacobian; here J is those hinge terms
+    /// through the mass matrix at the step's start:
+    /// `(1/(h g) - J) u = r` is `u_q = h g (r_q + u_v)` on a hinge and
+    /// `u_v = h g (r_v - (M + A)^-1 (A r_v + h g K r_q))`, A = h g D + (h g)^2 K.
+    /// Returns as `rk_step` does.
+    fn ros_step(
+        &mut self,
+        work: &mut Work,
+        y0: &BodyState,
+        at: StepAt,
+        before: &Momentum,
+        first_known: bool,
+    ) -> Option<(f32, Vec3, Vec3, Vec3)> {
+        let StepAt { t, phase, h, tol } = at;
+        let dur = self.cycle_duration();
+        let links = y0.q.len();
+        if !(first_known && work.f0_valid) {
+            let mut f0 = std::mem::replace(&mut work.f0, BodyRate::zero(0));
+            let got = self.stage_with(work, y0, t, phase, &mut f0, true);
+            work.f0 = f0;
+            let (f, tq, depth) = got?;
+            work.forces[0] = (f, tq);
+            work.stage_depth = work.stage_depth.max(depth);
+            self.engine
+                .featherstone()
+                .articulation()
+                .capture_pose(&mut work.response);
+            work.f0_valid = true;
+        }
+        let ros = &work.ros;
+        let (gamma, beta) = (ros.gamma, h * ros.gamma);
+        for l in 1..links {
+            let (kq, kqd) = work.jac[l];
+            work.armature[l] = beta * kqd + beta * beta * kq;
+        }
+        if !self
+            .engine
+            .featherstone()
+            .articulation()
+            .factor(&mut work.response, &work.armature)
+        {
+            return None;
+        }
+        let mut u = std::mem::take(&mut work.u);
+        let mut f = std::mem::replace(&mut work.f, BodyRate::zero(0));
+        let mut r = std::mem::replace(&mut work.r, BodyRate::zero(0));
+        let mut stage = std::mem::replace(&mut work.stages.stage, BodyState::placeholder());
+        let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
+        let mut com_v = Vec3::ZERO;
+        let mut ok = true;
+        for i in 0..4 {
+            let (c, a_u, cc) = (work.ros.c[i], work.ros.a[i], work.ros.cc[i]);
+            if i > 0 {
+                y0.combined(&u[..i], &a_u[..i], h, &mut stage);
+                match self.stage(work, &stage, t + c * h, phase + c * h / dur, &mut f) {
+                    Some((fr, tq, depth)) => {
+                        work.forces[i] = (fr, tq);
+                        work.stage_depth = work.stage_depth.max(depth);
+                    }
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
+                r.set_sum(&f, &u[..i], &cc[..i]);
+            } else {
+                r.set_sum(&work.f0, &[], &[]);
+            }
+            for l in 1..links {
+                work.tau[l] = work.armature[l] * r.qdd[l] + beta * work.jac[l].0 * r.qd[l];
+            }
+            let fb = self.engine.featherstone();
+            let Some(x0) = fb
+                .articulation()
+                .respond(&mut work.response, &work.tau, &mut work.qdd)
+            else {
+                ok = false;
+                break;
+            };
+            let ui = &mut u[i];
+            ui.qrot = r.qrot * gamma;
+            ui.velocity = r.velocity * gamma;
+            ui.angvel = Vec3::ZERO;
+            ui.alpha = (r.alpha - x0.ang) * gamma;
+            ui.accel = (r.accel - x0.lin) * gamma;
+            for l in 1..links {
+                let v = (r.qdd[l] - work.qdd[l]) * gamma;
+                ui.qdd[l] = v;
+                ui.qd[l] = (r.qd[l] + h * v) * gamma;
+            }
+            // The centre of mass velocity at this stage, as the momentum laws have it:
+            // the drag is explicit, so the k form's weights carry it.
+            let ros = &work.ros;
+            let mut v = before.velocity;
+            for j in 0..i {
+                v += work.forces[j].0 * (h * ros.a_k[i][j] / self.total_mass);
+            }
+            com_v += v * ros.b_k[i];
+            force += work.forces[i].0 * ros.b_k[i];
+            torque += work.forces[i].1 * ros.b_k[i];
+        }
+        let result = if ok {
+            let mut next = std::mem::replace(&mut work.stages.next, BodyState::placeholder());
+            y0.combined(&u, &work.ros.m, h, &mut next);
+            let err = if tol > 0.0 {
+                let mut emb = std::mem::replace(&mut work.stages.embedded, BodyState::placeholder());
+                y0.combined(&u, &work.ros.m_hat, h, &mut emb);
+                let e = integrator::error_norm(&next, &emb, tol);
+                work.stages.embedded = emb;
+                e
+            } else {
+                0.0
+            };
+            let fb = self.engine.featherstone_mut();
+            fb.articulation_mut().restore(&next);
+            work.stages.next = next;
+            Some((err, force, torque, before.com + com_v * h))
+        } else {
+            None
+        };
+        work.u = u;
+        work.f = f;
+        work.r = r;
+        work.stages.stage = stage;
+        result
+    }
+
     /// Equations 2 to 9 at the present state into `drags` (what the overlays show).
     fn record_drags_now(&mut self) {
         for (b, coef) in self.drag.iter().enumerate() {
@@ -916,33 +1126,71 @@ impl Swimmer {
         }
     }
 
-    /// The longest physics step in which no two parts that may touch close more than
-    /// their gap plus `contact::STEP_SHARE` of the thinner's radius: an error estimate cannot see a
-    /// contact that has not begun, so without this bound a long step could carry
-    /// one part into another before their spring acts (measured: a fresh champion
-    /// went 0.38 m into itself).
-    fn contact_step(&self) -> f32 {
+    /// Each part's capsule now, into `out`.
+    fn fill_capsules(&self, out: &mut Vec<Capsule>) {
+        out.clear();
+        for (i, p) in self.phenotype.parts.iter().enumerate() {
+            let st = self.engine.state(i);
+            out.push(Capsule::new(st.position, st.rotation, p.length, p.radius));
+        }
+    }
+
+    /// The longest physics step in which no two parts that may touch can close more
+    /// than their gap plus `contact::STEP_REACH` of the thinner's radius, with each
+    /// pair's overlap now into `work.depths` (for `contact_held`). An error estimate
+    /// cannot see a contact that has not begun, so without a bound a long step
+    /// could carry one part through another before their spring acts (measured: a
+    /// fresh champion went 0.38 m into itself). The parts' closing speed is bounded
+    /// by their relative motion: `|v_a - v_b| + |w_a| e_a + |w_b| e_b`, e a part's
+    /// reach from its centre, so parts that swim along together do not shorten the
+    /// step. How deep a step may carry a contact is `contact_held`'s check.
+    fn contact_step(&self, work: &mut Work) -> f32 {
         let mut h = f32::INFINITY;
+        work.depths.clear();
         if self.pairs.is_empty() {
             return h;
         }
-        let speed = |i: usize| {
-            let (st, p) = (self.engine.state(i), &self.phenotype.parts[i]);
-            crate::physics::exact::length(st.linvel)
-                + crate::physics::exact::length(st.angvel) * (0.5 * p.length + p.radius)
+        let mut c = std::mem::take(&mut work.capsules);
+        self.fill_capsules(&mut c);
+        let reach = |i: usize| {
+            let p = &self.phenotype.parts[i];
+            0.5 * p.length + p.radius
         };
-        let c = self.capsules();
         for pair in &self.pairs {
             let (a, b) = (&c[pair.a], &c[pair.b]);
             let (x, y) = contact::closest_points(a.p, a.q, b.p, b.q);
-            let gap = (crate::physics::exact::length(x - y) - a.radius - b.radius).max(0.0);
-            let closing = speed(pair.a) + speed(pair.b);
+            let gap = exact::length(x - y) - a.radius - b.radius;
+            work.depths.push((-gap).max(0.0));
+            let (sa, sb) = (self.engine.state(pair.a), self.engine.state(pair.b));
+            let closing = exact::length(sa.linvel - sb.linvel)
+                + exact::length(sa.angvel) * reach(pair.a)
+                + exact::length(sb.angvel) * reach(pair.b);
             if closing > 0.0 {
-                let room = gap + contact::STEP_SHARE * a.radius.min(b.radius);
+                let room = gap.max(0.0) + contact::STEP_REACH * a.radius.min(b.radius);
                 h = h.min(room / closing);
             }
         }
+        work.capsules = c;
         h
+    }
+
+    /// True when the physics step just taken carried no pair of parts that may touch
+    /// more than `contact::STEP_SHARE` of the thinner's radius deeper into each
+    /// other than `contact_step` found them: otherwise the step is tried again
+    /// shorter, so a contact begins within a small step, where its spring acts.
+    fn contact_held(&self, work: &mut Work) -> bool {
+        if self.pairs.is_empty() {
+            return true;
+        }
+        let mut c = std::mem::take(&mut work.capsules);
+        self.fill_capsules(&mut c);
+        let held = self.pairs.iter().zip(&work.depths).all(|(pair, &before)| {
+            let (a, b) = (&c[pair.a], &c[pair.b]);
+            let depth = contact::overlap(a, b).map_or(0.0, |o| o.0);
+            depth <= before + contact::STEP_SHARE * a.radius.min(b.radius)
+        });
+        work.capsules = c;
+        held
     }
 
     /// One step of `dt` by Bogacki-Shampine steps: `substeps` equal ones
@@ -974,6 +1222,7 @@ impl Swimmer {
         let mut laws = self.momentum();
         let mut first_known = false;
         let last = BOGACKI_SHAMPINE.c.len() - 1;
+        let order = BOGACKI_SHAMPINE.order;
         loop {
             let h = match fixed {
                 Some(k) => {
@@ -987,7 +1236,8 @@ impl Swimmer {
                     if remaining <= 1e-6 * dt {
                         break;
                     }
-                    integrator::clip_to(remaining, self.h_next.min(self.contact_step()))
+                    let bound = self.contact_step(work);
+                    integrator::clip_to(remaining, self.h_next.min(bound))
                 }
             };
             tries += 1;
@@ -997,11 +1247,26 @@ impl Swimmer {
                     integrator::MAX_TRIES
                 ));
             }
-            let y0 = self.engine.featherstone().articulation().snapshot();
+            let mut y0 = std::mem::replace(&mut work.y0, BodyState::placeholder());
+            self.engine
+                .featherstone()
+                .articulation()
+                .snapshot_into(&mut y0);
+            work.stage_depth = 0.0;
             let (t, phase) = (t0 + done, phase0 + done / dur);
             let at = StepAt { t, phase, h, tol };
-            let step = self.rk_step(work, &y0, at, &laws, first_known);
+            let implicit = self.settings.integrator == Integrator::Rosenbrock;
+            let step = if implicit {
+                self.ros_step(work, &y0, at, &laws, first_known)
+            } else {
+                self.rk_step(work, &y0, at, &laws, first_known)
+            };
+            let held = fixed.is_some() || step.is_none() || self.contact_held(work);
             let accepted = match step {
+                Some(_) if !held => {
+                    self.h_next = 0.5 * h;
+                    false
+                }
                 Some((err, force, torque, want_x)) if err <= 1.0 => {
                     laws = Momentum {
                         com: want_x,
@@ -1009,12 +1274,12 @@ impl Swimmer {
                         angular: laws.angular + torque * h,
                     };
                     if fixed.is_none() {
-                        self.h_next = integrator::next_size(h, err, BOGACKI_SHAMPINE.order).min(dt);
+                        self.h_next = integrator::next_size(h, err, order).min(dt);
                     }
                     true
                 }
                 Some((err, ..)) => {
-                    self.h_next = integrator::next_size(h, err, BOGACKI_SHAMPINE.order);
+                    self.h_next = integrator::next_size(h, err, order);
                     false
                 }
                 None => {
@@ -1023,22 +1288,29 @@ impl Swimmer {
                 }
             };
             if accepted {
+                self.max_penetration = self.max_penetration.max(work.stage_depth);
                 done += h;
                 taken += 1;
                 self.physics_steps += 1;
-                let (k, rest) = work.stages.k.split_at_mut(last);
-                k[0].clone_from(&rest[0]);
-                work.forces[0] = work.forces[last];
-                first_known = true;
+                if implicit {
+                    work.f0_valid = false;
+                    first_known = false;
+                } else {
+                    let (k, rest) = work.stages.k.split_at_mut(last);
+                    k[0].clone_from(&rest[0]);
+                    work.forces[0] = work.forces[last];
+                    first_known = true;
+                }
             } else {
                 if fixed.is_some() {
                     return Err("the body's mass matrix cannot be inverted".into());
                 }
                 // The first stage, at y0, still holds if it was evaluated.
-                first_known = step.is_some();
+                first_known = if implicit { work.f0_valid } else { step.is_some() };
                 let fb = self.engine.featherstone_mut();
                 fb.articulation_mut().restore(&y0);
             }
+            work.y0 = y0;
         }
         self.enforce(laws);
         self.record_drags_now();
