@@ -13,10 +13,16 @@ use core::f32::consts::PI;
 /// Equation 1 at time `t` (s). `phase` (a fraction of the cycle) shifts the signal
 /// earlier by `phase * D`: the optional phase-shift gene.
 pub fn control_signal(points: &[f32], duration: f32, phase: f32, t: f32) -> f32 {
+    let shifted = t + phase * duration;
+    control_signal_at(points, duration, shifted.rem_euclid(duration))
+}
+
+/// Equation 1 at the time `local` within the cycle, `(t + phase D) mod D`: what
+/// `control_signal` computes after its one remainder, for callers that share the
+/// remainder between DOFs of one phase.
+pub fn control_signal_at(points: &[f32], duration: f32, local: f32) -> f32 {
     let n = points.len();
     debug_assert!(n >= 1 && duration > 0.0);
-    let shifted = t + phase * duration;
-    let local = shifted.rem_euclid(duration);
     let x = n as f32 * local / duration;
     let seg = (libm::floorf(x) as usize).min(n - 1);
     let frac = x - seg as f32;

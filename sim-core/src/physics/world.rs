@@ -23,7 +23,7 @@
 //! accelerations. After each physics step the world enforces the momentum laws (see
 //! `conserve_momentum`). A part faster than 1000 m/s, or any non-finite value, ends
 //! the run as blown up.
-use crate::creature::controller::{control_signal, target_angle};
+use crate::creature::controller::{control_signal, control_signal_at, target_angle};
 use crate::creature::development::{develop_with, Phenotype};
 use crate::physics::drag::{limited_drag, DragCoefficients, DragForm};
 use crate::error::{check_range, InputError};
@@ -585,11 +585,19 @@ impl Swimmer {
     /// cycle's phase `phase` (stage 2, with a brain).
     fn drive_motors(&mut self, t: f32, phase: f32) {
         let d = self.phenotype.cycle_duration;
+        // Stage 1: the DOFs without a phase shift share one remainder (`t + 0 D`
+        // is t, so the bits are `control_signal`'s).
+        let unshifted = if self.modulation.is_none() {
+            (t + 0.0 * d).rem_euclid(d)
+        } else {
+            0.0
+        };
         for (k, m) in self.motors.iter().enumerate() {
             let u = match &self.modulation {
                 // Stage 2: the cycle's phase, warped and scaled by the brain.
                 Some(b) => control_signal(&m.points, 1.0, m.phase + b.shift[k], phase) * b.scale[k],
                 // Stage 1: equation 1 at time t.
+                None if m.phase == 0.0 => control_signal_at(&m.points, d, unshifted),
                 None => control_signal(&m.points, d, m.phase, t),
             };
             self.targets[k] = target_angle(u, m.min, m.max);

@@ -93,7 +93,7 @@ tolerance: number, muscle: Muscle, };
 /**
  * How a step of `dt` is integrated.
  */
-export type Integrator = "adaptive" | "fixed" | "paper";
+export type Integrator = "adaptive" | "rosenbrock" | "fixed" | "paper";
 
 /**
  * The muscles behind the PD motors. The paper gives no strength. As Sims scaled an
