@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // `npm test`: every check, in order, stopping at the first failure.
 //   setup --browser, cargo test, cargo build --release (the native CLI the
-//   cross-checks run), build-wasm, tsc, vitest (tests/web, tests/wasm),
+//   cross-checks run), the Python package's pytest (with a local Ray cluster), build-wasm, tsc, vitest (tests/web, tests/wasm),
 //   vite build, the browser tests (tests/browser) against dist/.
 // The output of each step is passed through as it comes and read for the test
 // counts of cargo, vitest and node --test, added up on the closing line.
@@ -17,6 +17,7 @@ const STEPS = [
   ['setup', node, ['scripts/setup.mjs', '--browser']],
   ['cargo test', 'cargo', ['test', '--workspace']],
   ['cargo build', 'cargo', ['build', '--release']],
+  ['python', node, ['scripts/py-test.mjs']],
   ['build-wasm', node, ['scripts/build-wasm.mjs']],
   ['typecheck', bin('tsc'), ['--noEmit', '-p', 'tsconfig.json']],
   ['vitest', bin('vitest'), ['run']],
@@ -58,6 +59,11 @@ function countTests(text) {
   if (vitest) {
     passed += Number(/(\d+) passed/.exec(vitest[1])?.[1] ?? 0);
     failed += Number(/(\d+) failed/.exec(vitest[1])?.[1] ?? 0);
+  }
+  // pytest's closing line: "==== 1 failed, 12 passed in 40.1s ====".
+  for (const m of text.matchAll(/^=+ (.*\b(?:passed|failed)\b.*) in [\d.]+s/gm)) {
+    passed += Number(/(\d+) passed/.exec(m[1])?.[1] ?? 0);
+    failed += Number(/(\d+) failed/.exec(m[1])?.[1] ?? 0);
   }
   const nodePass = /^ℹ pass (\d+)$/m.exec(text);
   const nodeFail = /^ℹ fail (\d+)$/m.exec(text);
