@@ -159,7 +159,7 @@ def test_the_gil_is_released_while_evaluating():
 def test_help_says_what_the_cli_says():
     assert "Straight swimming, brain off" in evoswim.swim.__doc__
     assert "follows a path" in evoswim.follow.__doc__
-    assert "GIL released" in evoswim.evaluate.__doc__
+    assert "the GIL released" in " ".join(evoswim.evaluate.__doc__.split())
     stubs = ROOT / "sim-py" / "python" / "evoswim" / "__init__.pyi"
     for name in ("def swim", "def follow", "def evaluate", "class Evolution", "class Training"):
         assert name in stubs.read_text()

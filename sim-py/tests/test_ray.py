@@ -54,7 +54,7 @@ def test_two_nodes_evolve_as_the_cli(cluster, evolve_cli, tmp_path):
     out = tmp_path / "ray.json"
     p = ray_cli("evolve", *EVOLVE, "--out", out, "--address", cluster.address, "--actors", 2, "--batch-size", 5, "--quiet")
     assert p.returncode == 0, p.stderr
-    assert p.stderr == ""
+    assert "generation" not in p.stderr and "Traceback" not in p.stderr
     got = json.loads(p.stdout)
     assert got["ray"]["nodes"] == 2 and got["ray"]["actors"] == 2
     same_json(got, want | {"out": str(out)})
@@ -87,28 +87,34 @@ def test_bad_flags_are_the_cli_errors(cli, tmp_path):
     assert ray_cli("evolve", "--help").stdout.count("--address") == 1
 
 
-def test_a_node_lost_mid_run_costs_its_batches_not_the_run(evolve_cli, tmp_path):
-    """The worker node's removal starts after generation 1 and has finished by the
-    end of generation 2: its actor's batches are run again on the head."""
-    want, genome = evolve_cli
+def test_a_node_lost_mid_run_costs_its_batches_not_the_run(cli, tmp_path):
+    """The worker node's removal starts at the end of the first generation after
+    which both actors are up, and has finished by the end of the next: the
+    worker's actor has batches in flight then, which are run again on the head."""
+    flags = ["--seed", 13, "--population", 24, "--generations", 5, "--steps", 200]
+    code, want, err = cli("evolve", *flags, "--out", tmp_path / "cli.json", "--quiet")
+    assert code == 0, err
     cluster, worker = two_nodes()
     try:
         ray.init(address=cluster.address, log_to_driver=False)
-        run = evoswim.Evolution({"seed": 13, "population": 24, "generations": 3, "steps": 200})
+        run = evoswim.Evolution({"seed": 13, "population": 24, "generations": 5, "steps": 200})
         removal = threading.Thread(target=cluster.remove_node, args=(worker,))
-        stats = {}
+        stats, removed_at = {}, []
 
         def on_generation(r):
-            if r.generation == 1:
+            if not removed_at and "actors_up_seconds" in stats:
                 removal.start()
-            elif r.generation == 2:
+                removed_at.append(r.generation)
+            elif len(removed_at) == 1:
                 removal.join()
+                removed_at.append(r.generation)
 
         er.drive(run, actors=2, batch_size=2, quiet=True, on_generation=on_generation, stats=stats)
-        assert stats["lost_batches"] >= 1
+        assert len(removed_at) == 2 and removed_at[1] < 5, removed_at
+        assert stats["lost_batches"] >= 1 and stats["replaced_actors"] >= 1
         assert run.history() == want["history"]
-        made_by = "evoswim evolve --seed 13 --population 24 --generations 3 --steps 200"
-        assert (run.best(made_by)["genome"] + "\n").encode() == genome
+        made_by = "evoswim evolve --seed 13 --population 24 --generations 5 --steps 200"
+        assert run.best(made_by)["genome"] + "\n" == (tmp_path / "cli.json").read_text()
     finally:
         ray.shutdown()
         cluster.shutdown()

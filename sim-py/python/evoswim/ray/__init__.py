@@ -223,9 +223,9 @@ def drive(
                 on_generation(run)
     finally:
         progress.close()
+        stats.pop("_start", None)
         if pool is not None:
             stats["replaced_actors"] = pool.replaced
-        stats.pop("_start", None)
             pool.stop()
     return run
 

@@ -80,6 +80,27 @@ Ray's options:
 """
 
 
+class _quiet_fd2:
+    """With --quiet, what Ray's C++ side prints while it starts (which network
+    interface it found) goes nowhere; its failures still raise."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+
+    def __enter__(self):
+        if self.quiet:
+            sys.stderr.flush()
+            self.saved = os.dup(2)
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, 2)
+            os.close(null)
+
+    def __exit__(self, *exc):
+        if self.quiet:
+            os.dup2(self.saved, 2)
+            os.close(self.saved)
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -122,21 +143,20 @@ def main(argv=None) -> int:
 
     import logging
 
-    # Ray's own C++ warnings (which network interface it found) are not progress.
-    os.environ.setdefault("RAY_BACKEND_LOG_LEVEL", "error")
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
     import ray
 
     import evoswim.ray as er
 
     try:
-        ray.init(
-            address=mine.get("--address"),
-            logging_level=logging.ERROR,
-            log_to_driver=False,
-            include_dashboard=False,
-            configure_logging=True,
-        )
+        with _quiet_fd2(prepared.quiet):
+            ray.init(
+                address=mine.get("--address"),
+                logging_level=logging.ERROR,
+                log_to_driver=False,
+                include_dashboard=False,
+                configure_logging=True,
+            )
     except Exception as e:  # a wrong address, an unreachable cluster
         print(f"error: --address: cannot connect: {str(e).splitlines()[0] if str(e) else type(e).__name__}", file=sys.stderr)
         return 2
