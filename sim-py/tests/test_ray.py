@@ -87,10 +87,12 @@ def test_bad_flags_are_the_cli_errors(cli, tmp_path):
     assert ray_cli("evolve", "--help").stdout.count("--address") == 1
 
 
-def test_a_node_lost_mid_run_costs_its_batches_not_the_run(cli, tmp_path):
+@pytest.mark.parametrize("actors", [2, 0], ids=["actors", "tasks"])
+def test_a_node_lost_mid_run_costs_its_batches_not_the_run(cli, tmp_path, actors):
     """The worker node's removal starts at the end of the first generation after
-    which both actors are up, and has finished by the end of the next: the
-    worker's actor has batches in flight then, which are run again on the head."""
+    which the pool is up, and has finished by the end of the next. Actors: the
+    worker's actor has batches in flight then, which the driver runs again on
+    the head. Tasks (`actors=0`): Ray's retries run again whatever was on it."""
     flags = ["--seed", 13, "--population", 24, "--generations", 5, "--steps", 200]
     code, want, err = cli("evolve", *flags, "--out", tmp_path / "cli.json", "--quiet")
     assert code == 0, err
@@ -102,16 +104,18 @@ def test_a_node_lost_mid_run_costs_its_batches_not_the_run(cli, tmp_path):
         stats, removed_at = {}, []
 
         def on_generation(r):
-            if not removed_at and "actors_up_seconds" in stats:
+            if not removed_at and ("actors_up_seconds" in stats or actors == 0):
                 removal.start()
                 removed_at.append(r.generation)
             elif len(removed_at) == 1:
                 removal.join()
                 removed_at.append(r.generation)
 
-        er.drive(run, actors=2, batch_size=2, quiet=True, on_generation=on_generation, stats=stats)
+        er.drive(run, actors=actors, batch_size=2, quiet=True, on_generation=on_generation, stats=stats)
         assert len(removed_at) == 2 and removed_at[1] < 5, removed_at
-        assert stats["lost_batches"] >= 1 and stats["replaced_actors"] >= 1
+        if actors:
+            assert stats["lost_batches"] >= 1 and stats["replaced_actors"] >= 1
+        assert len(ray.nodes()) == 2 and sum(n["Alive"] for n in ray.nodes()) == 1
         assert run.history() == want["history"]
         made_by = "evoswim evolve --seed 13 --population 24 --generations 5 --steps 200"
         assert run.best(made_by)["genome"] + "\n" == (tmp_path / "cli.json").read_text()

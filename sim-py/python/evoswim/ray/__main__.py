@@ -13,6 +13,9 @@ plus:
   --checkpoint FILE  the run's state after every generation; a run started
                      with an existing FILE resumes from it
 
+`--threads` is taken and reported as `evoswim` reports it; each actor (or
+task) evaluates its batch on one thread, and the pool's size is `--actors`.
+
 One JSON object on stdout, the one `evoswim` prints with the same flags (with
 `ray` fields added); the same `--out` genome; progress on stderr (nothing with
 `--quiet`). Exit 0 on success, 2 on bad input with one `error:` line, 1 when
@@ -77,6 +80,7 @@ Ray's options:
       --actors <N>         Actors evaluating; 0: plain Ray tasks [default: the cluster's CPUs]
       --batch-size <N>     Candidates a batch (never changes a result) [default: a quarter of each worker's share]
       --checkpoint <FILE>  The run's state after every generation; resumes from it when it exists
+(--threads is taken and reported; each actor evaluates on one thread.)
 """
 
 
