@@ -130,12 +130,15 @@ def test_a_killed_driver_resumes_from_its_checkpoint(cluster, evolve_cli, tmp_pa
     args = [sys.executable, "-m", "evoswim.ray", "evolve", *map(str, EVOLVE), "--out", str(out)]
     args += ["--address", cluster.address, "--actors", "2", "--checkpoint", str(checkpoint)]
     driver = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    watchdog = threading.Timer(300, driver.kill)  # bounded even if the driver hangs
+    watchdog.start()
     try:
         for line in driver.stderr:
             if line.startswith("generation 1/3"):
                 driver.send_signal(signal.SIGKILL)
                 break
     finally:
+        watchdog.cancel()
         driver.kill()
         driver.wait(timeout=60)
         driver.stdout.close()
