@@ -44,12 +44,14 @@ struct TrainOn {
 }
 
 fn load_genome(path: &str) -> Result<Genotype, Fail> {
-    let text = crate::files::read_text_file(std::path::Path::new(path)).map_err(|e| format!("{path}: {e}"))?;
+    let text = crate::files::read_text_file(std::path::Path::new(path))
+        .map_err(|e| format!("{path}: {e}"))?;
     Genotype::from_json(&text).map_err(|e| format!("{path}: {e}"))
 }
 
 fn load_path(path: &str) -> Result<Path, Fail> {
-    let text = crate::files::read_text_file(std::path::Path::new(path)).map_err(|e| format!("{path}: {e}"))?;
+    let text = crate::files::read_text_file(std::path::Path::new(path))
+        .map_err(|e| format!("{path}: {e}"))?;
     Path::from_json(&text).map_err(|e| format!("{path}: {e}"))
 }
 
@@ -89,7 +91,15 @@ fn physics_flags(p: &PhysicsSettings) -> String {
 }
 
 trait StageSettings: serde::de::DeserializeOwned + Default {
-    fn shared(&mut self) -> (&mut u64, &mut usize, &mut u32, &mut u32, &mut PhysicsSettings);
+    fn shared(
+        &mut self,
+    ) -> (
+        &mut u64,
+        &mut usize,
+        &mut u32,
+        &mut u32,
+        &mut PhysicsSettings,
+    );
     fn validate(&self) -> Result<(), sim_core::error::InputError>;
 }
 
@@ -135,7 +145,8 @@ fn stage_settings<T: StageSettings>(
     }
     let threads = r
         .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get() as u32)) as usize;
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get() as u32))
+        as usize;
     Ok((s, threads))
 }
 
@@ -149,14 +160,25 @@ fn prepare_evolve(py: Python<'_>, a: args::EvolveArgs, quiet: bool) -> Result<Pr
     let run = Stage1::new(settings.clone()).map_err(|e| e.to_string())?;
     let made_by = format!(
         "evoswim evolve{} --seed {} --population {} --generations {} --steps {}{}{}{}",
-        r.settings.as_ref().map(|f| format!(" --settings {f}")).unwrap_or_default(),
+        r.settings
+            .as_ref()
+            .map(|f| format!(" --settings {f}"))
+            .unwrap_or_default(),
         settings.seed,
         settings.population,
         settings.generations,
         settings.steps,
         physics_flags(&settings.physics),
-        if settings.phase_shift { " --phase-shift" } else { "" },
-        if settings.interim_cull { "" } else { " --no-cull" },
+        if settings.phase_shift {
+            " --phase-shift"
+        } else {
+            ""
+        },
+        if settings.interim_cull {
+            ""
+        } else {
+            " --no-cull"
+        },
     );
     Ok(Prepared {
         command: "evolve".into(),
@@ -206,7 +228,11 @@ fn prepare_train(py: Python<'_>, a: args::TrainArgs, quiet: bool) -> Result<Prep
         threads,
         made_by,
         run: Py::new(py, Training(run)).expect("allocates").into_any(),
-        train: Some(TrainOn { creature, path_file: a.path.clone(), also_paths: a.also_paths.clone() }),
+        train: Some(TrainOn {
+            creature,
+            path_file: a.path.clone(),
+            also_paths: a.also_paths.clone(),
+        }),
     })
 }
 
@@ -217,7 +243,9 @@ fn prepare_train(py: Python<'_>, a: args::TrainArgs, quiet: bool) -> Result<Prep
 /// stdout and exit 0; 2: print `text` (`error: ...`) on stderr and exit 2.
 #[pyfunction]
 fn _cli_prepare(py: Python<'_>, argv: Vec<String>) -> (i32, String, Option<Prepared>) {
-    let raw = std::iter::once("evoswim".to_string()).chain(argv).map(std::ffi::OsString::from);
+    let raw = std::iter::once("evoswim".to_string())
+        .chain(argv)
+        .map(std::ffi::OsString::from);
     let cli = match args::parse(raw) {
         Ok(c) => c,
         Err(e) if e.exit_code() == 0 => return (0, e.render().to_string(), None),
@@ -269,7 +297,8 @@ impl Prepared {
             };
             let settings = &run.settings;
             let ph = sim_core::creature::development::develop(&champion.genotype);
-            let best = sim_core::ga::provenance::stage1_champion(run, &self.made_by).expect("a champion");
+            let best =
+                sim_core::ga::provenance::stage1_champion(run, &self.made_by).expect("a champion");
             let time = champion.evaluation.steps as f64 * settings.dt as f64;
             let json = to_json(serde_json::json!({
                 "out": out,
@@ -299,9 +328,17 @@ impl Prepared {
                 return Ok((1, "error: the run has no champion".into()));
             };
             let settings = &run.settings;
-            let trained_on = sim_core::ga::provenance::TrainedOn { path: &on.path_file, also_paths: on.also_paths.as_deref() };
-            let best = sim_core::ga::provenance::stage2_champion(run, on.creature.provenance.as_ref(), &self.made_by, trained_on)
-                .expect("a champion");
+            let trained_on = sim_core::ga::provenance::TrainedOn {
+                path: &on.path_file,
+                also_paths: on.also_paths.as_deref(),
+            };
+            let best = sim_core::ga::provenance::stage2_champion(
+                run,
+                on.creature.provenance.as_ref(),
+                &self.made_by,
+                trained_on,
+            )
+            .expect("a champion");
             let survivors = run.history.last().map_or(0, |h| h.survivors);
             let json = to_json(serde_json::json!({
                 "out": out,

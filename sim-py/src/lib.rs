@@ -27,10 +27,10 @@ use sim_core::tasks::swim::{swim as swim_run, SwimSettings, MAX_STEPS};
 #[allow(dead_code)]
 #[path = "../../cli/src/args.rs"]
 mod args;
+mod cli;
 #[allow(dead_code)]
 #[path = "../../cli/src/files.rs"]
 mod files;
-mod cli;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -71,7 +71,8 @@ fn json_source(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(String, Option<S
 }
 
 fn read_file(path: &str) -> PyResult<String> {
-    files::read_text_file(std::path::Path::new(path)).map_err(|e| value_error(format!("{path}: {e}")))
+    files::read_text_file(std::path::Path::new(path))
+        .map_err(|e| value_error(format!("{path}: {e}")))
 }
 
 /// A message prefixed with the file it came from, as the CLI words it.
@@ -93,7 +94,9 @@ fn path_from(obj: &Bound<'_, PyAny>) -> PyResult<Path> {
 }
 
 /// A stage's settings from `None` (the paper's values), a `dict` or JSON text.
-fn settings_from<T: serde::de::DeserializeOwned + Default>(obj: Option<&Bound<'_, PyAny>>) -> PyResult<T> {
+fn settings_from<T: serde::de::DeserializeOwned + Default>(
+    obj: Option<&Bound<'_, PyAny>>,
+) -> PyResult<T> {
     match obj {
         None => Ok(T::default()),
         Some(o) if o.is_none() => Ok(T::default()),
@@ -107,7 +110,9 @@ fn settings_from<T: serde::de::DeserializeOwned + Default>(obj: Option<&Bound<'_
 /// `whole(lo, hi)` of the CLI's flags, for a keyword argument.
 fn check_whole(name: &str, x: u64, lo: u64, hi: u64) -> PyResult<()> {
     if x < lo || x > hi {
-        return Err(value_error(format!("{name}: {x} is out of range [{lo}, {hi}]")));
+        return Err(value_error(format!(
+            "{name}: {x} is out of range [{lo}, {hi}]"
+        )));
     }
     Ok(())
 }
@@ -200,17 +205,29 @@ pub struct Context(Ctx);
 
 enum Ctx {
     /// Stage 1: equation 10's run, with this generation's interim cull.
-    Swim { settings: EvalSettings, cull: Option<f64> },
+    Swim {
+        settings: EvalSettings,
+        cull: Option<f64>,
+    },
     /// Stage 2: the brains' runs, built once.
-    Follow { context: EvalContext, brains: BrainEvaluator },
+    Follow {
+        context: EvalContext,
+        brains: BrainEvaluator,
+    },
 }
 
 impl Context {
     fn swim(run: &Stage1) -> Context {
-        Context(Ctx::Swim { settings: run.settings.eval(), cull: run.cull_threshold() })
+        Context(Ctx::Swim {
+            settings: run.settings.eval(),
+            cull: run.cull_threshold(),
+        })
     }
     fn follow(run: &Stage2) -> Context {
-        Context(Ctx::Follow { context: run.context(), brains: run.brain_evaluator() })
+        Context(Ctx::Follow {
+            context: run.context(),
+            brains: run.brain_evaluator(),
+        })
     }
 }
 
@@ -219,7 +236,9 @@ impl Context {
     /// The context as JSON: `{"stage": 1, "settings", "cull"}` or `{"stage": 2, "context"}`.
     fn to_json(&self) -> String {
         let v = match &self.0 {
-            Ctx::Swim { settings, cull } => serde_json::json!({"stage": 1, "settings": settings, "cull": cull}),
+            Ctx::Swim { settings, cull } => {
+                serde_json::json!({"stage": 1, "settings": settings, "cull": cull})
+            }
             Ctx::Follow { context, .. } => serde_json::json!({"stage": 2, "context": context}),
         };
         serde_json::to_string(&v).expect("serialises")
@@ -230,8 +249,13 @@ impl Context {
         #[derive(serde::Deserialize)]
         #[serde(untagged)]
         enum Wire {
-            Swim { settings: EvalSettings, cull: Option<f64> },
-            Follow { context: EvalContext },
+            Swim {
+                settings: EvalSettings,
+                cull: Option<f64>,
+            },
+            Follow {
+                context: EvalContext,
+            },
         }
         let w: Wire = sim_core::error::parse_json(text).map_err(value_error)?;
         Ok(Context(match w {
@@ -364,7 +388,11 @@ impl Outcomes {
 /// a function of its candidate and the context alone, so any process on any
 /// machine gives the same one: this is the map a framework spreads.
 #[pyfunction]
-fn evaluate(py: Python<'_>, candidates: &Bound<'_, PyAny>, context: &Context) -> PyResult<Outcomes> {
+fn evaluate(
+    py: Python<'_>,
+    candidates: &Bound<'_, PyAny>,
+    context: &Context,
+) -> PyResult<Outcomes> {
     match &context.0 {
         Ctx::Swim { settings, cull } => {
             let texts: Vec<String> = candidates
@@ -376,7 +404,8 @@ fn evaluate(py: Python<'_>, candidates: &Bound<'_, PyAny>, context: &Context) ->
                     .iter()
                     .enumerate()
                     .map(|(k, t)| {
-                        let g = Genotype::from_json(t).map_err(|e| format!("candidate {k}: {e}"))?;
+                        let g =
+                            Genotype::from_json(t).map_err(|e| format!("candidate {k}: {e}"))?;
                         Ok(evaluate_one(&g, settings, *cull))
                     })
                     .collect::<Result<Vec<_>, String>>()
@@ -389,7 +418,10 @@ fn evaluate(py: Python<'_>, candidates: &Bound<'_, PyAny>, context: &Context) ->
                 .map(|c| {
                     let c = c?;
                     match c.extract::<PyReadonlyArray1<f32>>() {
-                        Ok(a) => Ok(a.as_slice().map(|s| s.to_vec()).unwrap_or_else(|_| a.to_vec().expect("1-d"))),
+                        Ok(a) => Ok(a
+                            .as_slice()
+                            .map(|s| s.to_vec())
+                            .unwrap_or_else(|_| a.to_vec().expect("1-d"))),
                         Err(_) => c.extract::<Vec<f32>>(),
                     }
                 })
@@ -398,7 +430,11 @@ fn evaluate(py: Python<'_>, candidates: &Bound<'_, PyAny>, context: &Context) ->
                 weights
                     .iter()
                     .enumerate()
-                    .map(|(k, w)| brains.evaluate(w).map_err(|e| format!("candidate {k}: {e}")))
+                    .map(|(k, w)| {
+                        brains
+                            .evaluate(w)
+                            .map_err(|e| format!("candidate {k}: {e}"))
+                    })
                     .collect::<Result<Vec<_>, String>>()
             });
             out.map(|v| Outcomes(Outs::Follow(v))).map_err(value_error)
@@ -431,7 +467,11 @@ fn tell_of<S: Strategy>(run: &mut S, index: usize, outcome: &Bound<'_, PyAny>) -
 where
     S::Outcome: serde::de::DeserializeOwned,
 {
-    let text: String = outcome.py().import("json")?.call_method1("dumps", (outcome,))?.extract()?;
+    let text: String = outcome
+        .py()
+        .import("json")?
+        .call_method1("dumps", (outcome,))?
+        .extract()?;
     let o: S::Outcome = sim_core::error::parse_json(&text).map_err(value_error)?;
     run.tell(vec![(index, o)]).map_err(value_error)
 }
@@ -462,7 +502,11 @@ impl Evolution {
 
     /// This generation's candidates still to evaluate: `[(index, genome JSON)]`.
     fn ask(&self) -> Vec<(usize, String)> {
-        self.0.ask().into_iter().map(|(i, g)| (i, g.to_json())).collect()
+        self.0
+            .ask()
+            .into_iter()
+            .map(|(i, g)| (i, g.to_json()))
+            .collect()
     }
 
     /// What this generation's evaluations share (its settings and interim cull).
@@ -483,9 +527,15 @@ impl Evolution {
             return Err(value_error("outcomes: stage 2's, not stage 1's"));
         };
         if v.len() != indices.len() {
-            return Err(value_error(format!("outcomes: {} for {} indices", v.len(), indices.len())));
+            return Err(value_error(format!(
+                "outcomes: {} for {} indices",
+                v.len(),
+                indices.len()
+            )));
         }
-        self.0.tell(indices.into_iter().zip(v.iter().cloned()).collect()).map_err(value_error)
+        self.0
+            .tell(indices.into_iter().zip(v.iter().cloned()).collect())
+            .map_err(value_error)
     }
 
     /// True once the last generation has ended.
@@ -512,14 +562,20 @@ impl Evolution {
 
     /// The settings in force, every field.
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        loads(py, &serde_json::to_string(&self.0.settings).expect("serialises"))
+        loads(
+            py,
+            &serde_json::to_string(&self.0.settings).expect("serialises"),
+        )
     }
 
     /// The best creature so far, `{genome, evaluation, generation}` (genome as
     /// JSON with its provenance), or None before a generation has ended.
     #[pyo3(signature = (made_by="evoswim (Python)"))]
     fn best<'py>(&self, py: Python<'py>, made_by: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let (Some(c), Some(g)) = (&self.0.champion, sim_core::ga::provenance::stage1_champion(&self.0, made_by)) else {
+        let (Some(c), Some(g)) = (
+            &self.0.champion,
+            sim_core::ga::provenance::stage1_champion(&self.0, made_by),
+        ) else {
             return Ok(None);
         };
         let v = serde_json::json!({"evaluation": c.evaluation, "generation": c.generation});
@@ -553,7 +609,9 @@ impl Training {
             .iter()
             .map(path_from)
             .collect::<PyResult<_>>()?;
-        Stage2::new(s, &g, &p).map(|r| Training(r.with_extra_paths(&extra))).map_err(value_error)
+        Stage2::new(s, &g, &p)
+            .map(|r| Training(r.with_extra_paths(&extra)))
+            .map_err(value_error)
     }
 
     #[staticmethod]
@@ -588,9 +646,15 @@ impl Training {
             return Err(value_error("outcomes: stage 1's, not stage 2's"));
         };
         if v.len() != indices.len() {
-            return Err(value_error(format!("outcomes: {} for {} indices", v.len(), indices.len())));
+            return Err(value_error(format!(
+                "outcomes: {} for {} indices",
+                v.len(),
+                indices.len()
+            )));
         }
-        self.0.tell(indices.into_iter().zip(v.iter().cloned()).collect()).map_err(value_error)
+        self.0
+            .tell(indices.into_iter().zip(v.iter().cloned()).collect())
+            .map_err(value_error)
     }
 
     #[getter]
@@ -614,7 +678,10 @@ impl Training {
     }
 
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        loads(py, &serde_json::to_string(&self.0.settings).expect("serialises"))
+        loads(
+            py,
+            &serde_json::to_string(&self.0.settings).expect("serialises"),
+        )
     }
 
     /// The best brain so far, `{genome, report, weights, generation}` (genome: the
