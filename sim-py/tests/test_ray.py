@@ -111,7 +111,9 @@ def test_a_node_lost_mid_run_costs_its_batches_not_the_run(cli, tmp_path, actors
                 removal.join()
                 removed_at.append(r.generation)
 
-        er.drive(run, actors=actors, batch_size=2, quiet=True, on_generation=on_generation, stats=stats)
+        # The pool is up before the first generation (however loaded the machine).
+        er.drive(run, actors=actors, batch_size=2, quiet=True, on_generation=on_generation, stats=stats,
+                 startup_timeout=120)
         assert len(removed_at) == 2 and removed_at[1] < 5, removed_at
         if actors:
             assert stats["lost_batches"] >= 1 and stats["replaced_actors"] >= 1

@@ -156,6 +156,22 @@ class _Actors:
                 raise RuntimeError("evoswim.ray: workers keep dying; giving up")
             self._start()
 
+    def wait_up(self, timeout: float, stats: dict):
+        """Waits up to `timeout` seconds for the pool's actors to start, so the
+        first generation is not left to the first one up; goes on with those up."""
+        if not self.starting or timeout <= 0:
+            return
+        ready, _ = ray.wait(list(self.starting), num_returns=len(self.starting), timeout=timeout)
+        for ref in ready:
+            actor = self.starting.pop(ref)
+            self.live[actor] = 0
+            try:
+                ray.get(ref)
+            except _LOST:
+                self.lose(actor)
+        if len(self.live) >= self.n and "actors_up_seconds" not in stats:
+            stats["actors_up_seconds"] = time.monotonic() - stats["_start"]
+
     def free(self):
         ready = [a for a, load in self.live.items() if load < 2]
         return min(ready, key=lambda a: self.live[a]) if ready else None
@@ -179,6 +195,7 @@ def drive(
     quiet: bool = False,
     on_generation: Optional[Callable[[object], None]] = None,
     stats: Optional[dict] = None,
+    startup_timeout: float = 10.0,
 ):
     """Runs `run` (an `evoswim.Evolution` or `evoswim.Training`) to its end on the
     Ray cluster this process is connected to (`ray.init` first).
@@ -189,7 +206,9 @@ def drive(
     written to after every generation. on_generation(run): called after each.
     stats: a dict to count in: `lost_batches` (run again after their worker or
     node was lost), `replaced_actors` and `actors_up_seconds` (from the start
-    until the whole pool was up).
+    until the whole pool was up). startup_timeout: how long the first
+    generation waits for the pool's actors to start (then it goes on with
+    those up, and the others join when they are).
     Returns `run`, which it changed; the result does not depend on any of these.
     """
     if actors is None:
@@ -203,6 +222,8 @@ def drive(
     stats.setdefault("replaced_actors", 0)
     stats["_start"] = time.monotonic()
     try:
+        if pool is not None and not run.done:
+            pool.wait_up(startup_timeout, stats)
         while not run.done:
             generation = run.generation
             asked = run.ask()

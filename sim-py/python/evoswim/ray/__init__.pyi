@@ -13,5 +13,7 @@ def drive(
     checkpoint: Optional[Union[str, "os.PathLike[str]"]] = None,
     quiet: bool = False,
     on_generation: Optional[Callable[[Run], None]] = None,
+    stats: Optional[dict] = None,
+    startup_timeout: float = 10.0,
 ) -> Run: ...
 def write_checkpoint(path: str, run: Run) -> None: ...
