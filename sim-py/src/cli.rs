@@ -74,6 +74,7 @@ fn physics(a: &args::PhysicsArgs, base: PhysicsSettings) -> Result<PhysicsSettin
 fn physics_flags(p: &PhysicsSettings) -> String {
     let mut f = match p.integrator {
         Integrator::Adaptive => String::new(),
+        Integrator::Rosenbrock => " --physics rosenbrock".into(),
         Integrator::Fixed => format!(" --substeps {}", p.substeps),
         Integrator::Paper if p.substeps > 1 => {
             format!(" --physics paper --substeps {}", p.substeps)
