@@ -11,11 +11,12 @@ import { assertNever, errorText, type EvolvePhase, type EvolveSettings, type Fro
 import { FITNESS_CHART, GenerationChart } from './chart';
 import { ChampionRecord } from './champions';
 import { RunSaver, type Saving } from './saver';
-import { DEFAULT_SETTINGS, settingsFromFields, settingsFromQuery, workerCount } from './settings';
+import { DEFAULT_SETTINGS, PAPER_SETTINGS, RANGES, parseWhole, settingsFromFields, settingsFromQuery, workerCount } from './settings';
 import type { ShowController } from './show';
 import { RUN_FORMAT, RUN_VERSION, openRunStore, parseHistory, parseSavedRun, type HistoryPoint, type SavedRun } from './store';
 import { ChampionPacing, openSavedRun, RunParts, type RunHost } from './run-panel';
 import { watchSteps } from './watch';
+import { RunEstimate, type RunState } from './run-estimate';
 import { element, fmt } from './dom';
 
 /** What the panel needs from the page. */
@@ -115,6 +116,7 @@ export class EvolvePanel {
   readonly #parts: RunParts<ToEvolveCoordinator, FromEvolveCoordinator>;
   readonly #pacing = new ChampionPacing(CHAMPION_EVERY_MS, () => this.#championNow());
   readonly #record = new ChampionRecord();
+  readonly #estimate: RunEstimate;
   /** A champion waiting for its turn in the scene (watch mode off). */
   #championWaiting: { genome: string; note: string } | null = null;
   /** The champion the scene shows of this run (so an unchanged one swims on). */
@@ -177,6 +179,28 @@ export class EvolvePanel {
     });
     this.#chart = new GenerationChart(this.#ui.chart, FITNESS_CHART);
     const ui = this.#ui;
+    this.#estimate = new RunEstimate({
+      stage: 'evolve',
+      lesson: DEFAULT_SETTINGS,
+      paper: PAPER_SETTINGS,
+      size: () => {
+        try {
+          return { population: parseWhole(ui.population.value, 'population', RANGES.population), generations: parseWhole(ui.generations.value, 'generations', RANGES.generations), steps: parseWhole(ui.steps.value, 'steps', RANGES.steps) };
+        } catch {
+          return null;
+        }
+      },
+      fill: (size) => this.#fill({ ...this.#settings, seed: Number(ui.seed.value) || this.#settings.seed, phase_shift: ui.phaseShift.checked, ...size }),
+      workers: () => this.#workers,
+      watching: () => this.#parts.watch.checked,
+      kind: () => `evolve ${JSON.stringify(host.extraSettings?.() ?? {})}`,
+      subject: async () => {
+        const settings = this.#readSettings();
+        if (!settings) throw new Error('the settings are not valid');
+        return { settings: JSON.stringify({ ...settings, ...host.extraSettings?.() }) };
+      },
+      inputs: [ui.fields, this.#parts.watch],
+    });
     ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
       this.#start();
@@ -247,6 +271,7 @@ export class EvolvePanel {
   #ready(): void {
     this.#initialised = true;
     this.#render();
+    this.#estimate.start();
   }
 
   #fill(s: EvolveSettings): void {
@@ -556,6 +581,15 @@ export class EvolvePanel {
     }
     const status = this.#statusText();
     if (ui.status.textContent !== status) ui.status.textContent = status;
+    this.#estimate.show(this.#runState());
+  }
+
+  /** Where the run stands, for the estimate of its time. */
+  #runState(): RunState {
+    const v = this.#view;
+    const phase = v.phase === 'idle' ? 'idle' : v.phase === 'done' ? 'ended' : 'running';
+    const clock = v.phase === 'paused' ? 'off' : this.#parts.pacer.waiting !== null ? 'watch' : 'busy';
+    return { phase, clock, done: v.phase === 'done' ? v.generations : v.generation + this.#parts.share, size: phase === 'idle' ? null : this.#settings };
   }
 
   #statusText(): string {

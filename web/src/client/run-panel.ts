@@ -96,6 +96,11 @@ export class RunParts<To, From> {
     if (this.#worker) this.send({ type: 'pool-fault', worker, fault });
   }
 
+  /** The share of the generation under way that is evaluated (0 to 1), as last shown. */
+  get share(): number {
+    return this.#progress.max > 0 ? Math.min(1, this.#progress.value / this.#progress.max) : 0;
+  }
+
   /** `evaluated` of `toEvaluate` of the generation under way. */
   progress(evaluated: number, toEvaluate: number): void {
     this.#progress.max = Math.max(1, toEvaluate);

@@ -5,8 +5,15 @@
 import type { EvolveSettings } from '../shared/protocol';
 import { GENERATIONS_RANGE, MAX_STEPS, POPULATION_RANGE } from '../shared/core-types';
 
-/** The paper's run: population 100 for 100 generations of 500 steps. */
-export const DEFAULT_SETTINGS: EvolveSettings = { seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false };
+/**
+ * The page's run: sized for a lesson, at most 2 minutes in 1 worker on a
+ * 2-core laptop (README, "Evolving in the page"; BENCHMARKS.md, "The page's
+ * default runs"). The paper's budget is one click away (PAPER_SETTINGS).
+ */
+export const DEFAULT_SETTINGS: EvolveSettings = { seed: 1, population: 40, generations: 40, steps: 500, phase_shift: false };
+
+/** The paper's run: population 100 for 100 generations of 500 steps (the command line's defaults). */
+export const PAPER_SETTINGS: EvolveSettings = { seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false };
 
 type Whole = 'seed' | 'population' | 'generations' | 'steps';
 

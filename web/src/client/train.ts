@@ -12,6 +12,7 @@ import { TRAINING_FORMAT, TRAINING_VERSION, openRunStore, parseSavedTraining, ty
 import { GenerationChart, TRAIN_CHART, type TrainPoint } from './chart';
 import { ChampionPacing, openSavedRun, RunParts, type RunHost } from './run-panel';
 import { watchSteps } from './watch';
+import { RunEstimate, type RunState } from './run-estimate';
 import { element, fmt } from './dom';
 
 /** What the panel needs from the page: a run's host, and the creature and path to train. */
@@ -54,8 +55,14 @@ export interface TrainingView {
   shown: boolean;
 }
 
-/** The page's small defaults; the paper's are population 200, 100 generations, 1000 steps. */
-export const TRAIN_DEFAULTS: TrainSettings = { seed: 1, population: 60, generations: 30, steps: 800 };
+/**
+ * The page's defaults, sized for a lesson: at most 2 minutes in 1 worker on a
+ * 2-core laptop (README, "Following a path"; BENCHMARKS.md, "The page's
+ * default runs"). The paper's budget (TRAIN_PAPER) is one click away.
+ */
+export const TRAIN_DEFAULTS: TrainSettings = { seed: 1, population: 20, generations: 10, steps: 600 };
+/** The paper's stage 2: population 200, 100 generations of 1000 steps (the command line's defaults). */
+export const TRAIN_PAPER: TrainSettings = { seed: 1, population: 200, generations: 100, steps: 1000 };
 const CHAMPION_EVERY_MS = 3000;
 
 export class TrainPanel {
@@ -102,6 +109,7 @@ export class TrainPanel {
   readonly #saver: RunSaver<SavedTraining>;
   readonly #parts: RunParts<ToTrainCoordinator, FromTrainCoordinator>;
   readonly #pacing = new ChampionPacing(CHAMPION_EVERY_MS, () => this.#championNow());
+  readonly #estimate: RunEstimate;
   /** The best brain the scene shows of this run (an unchanged one swims on). */
   #championShown: string | null = null;
   /** The saved training on offer. */
@@ -145,6 +153,34 @@ export class TrainPanel {
       render: () => this.#render(),
     });
     const ui = this.#ui;
+    const creature = element<HTMLSelectElement>('follow-creature');
+    this.#estimate = new RunEstimate({
+      stage: 'train',
+      lesson: TRAIN_DEFAULTS,
+      paper: TRAIN_PAPER,
+      size: () => {
+        try {
+          const { population, generations, steps } = this.#settings();
+          return { population, generations, steps };
+        } catch {
+          return null;
+        }
+      },
+      fill: (size) => {
+        ui.population.value = String(size.population);
+        ui.generations.value = String(size.generations);
+        ui.steps.value = String(size.steps);
+      },
+      workers: () => this.#workers,
+      watching: () => this.#parts.watch.checked,
+      kind: () => `train ${creature.value} ${JSON.stringify(host.extraSettings?.() ?? {})}`,
+      subject: async () => {
+        const settings = { ...this.#settings(), ...host.extraSettings?.() };
+        const { genome, path } = await host.subject();
+        return { settings: JSON.stringify(settings), genome, path };
+      },
+      inputs: [ui.fields, this.#parts.watch, creature],
+    });
     ui.form.addEventListener('submit', (event) => {
       event.preventDefault();
       void this.#start();
@@ -167,6 +203,7 @@ export class TrainPanel {
   async init(): Promise<void> {
     if ((await this.#host.ownership.ready()) === 'owner') await this.#open();
     this.#render();
+    this.#estimate.start();
   }
 
   async #open(): Promise<void> {
@@ -380,6 +417,7 @@ export class TrainPanel {
         this.#count(msg.generation, msg.evaluated, msg.toEvaluate);
         this.#parts.progress(msg.evaluated, msg.toEvaluate);
         this.#ui.generation.textContent = String(msg.generation);
+        this.#estimate.show(this.#runState());
         return;
       case 'train-error':
         this.#host.setWorkers(msg.workers);
@@ -460,5 +498,14 @@ export class TrainPanel {
           : v.phase === 'stopped'
             ? `Stopped at generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
             : `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}. Choose another path to see it follow that one.`;
+    this.#estimate.show(this.#runState());
+  }
+
+  /** Where the run stands, for the estimate of its time. */
+  #runState(): RunState {
+    const v = this.#view;
+    const phase = v.phase === 'idle' ? 'idle' : v.phase === 'running' ? 'running' : 'ended';
+    const done = v.phase === 'done' ? v.generations : v.generation + this.#parts.share;
+    return { phase, clock: this.#parts.pacer.waiting !== null ? 'watch' : 'busy', done, size: phase === 'idle' ? null : (this.#subject?.settings ?? null) };
   }
 }

@@ -408,6 +408,44 @@ export interface EvalFaultMessage {
   fault: PoolFault;
 }
 
+// ---------------------------------------------------------------------------
+// The pace of this machine: page <-> a short-lived pace worker (pace.worker.ts).
+
+/**
+ * Page → pace worker: time a few evaluations of a run with these settings
+ * (stage 1: the first individuals of `new Evolution(settings)`; stage 2: the
+ * first brains of `new Training(settings, genome, path)`), each for `steps`
+ * fixed steps. The wall clock only times them: it never enters the simulation.
+ */
+export interface PaceMeasureMessage {
+  type: 'pace-measure';
+  /** Echoed in the answer. */
+  id: number;
+  stage: 'evolve' | 'train';
+  /** The run's settings JSON (the page's, with the settings panel's). */
+  settings: string;
+  /** Stage 2: the creature (genome JSON) and the path (path JSON). */
+  genome?: string;
+  path?: string;
+  /** Fixed steps each timed evaluation simulates. */
+  steps: number;
+}
+
+/** Pace worker → page: wall seconds one evaluation worker took per simulated step of an individual, over `evaluations` evaluations. */
+export interface PaceMeasuredMessage {
+  type: 'pace-measured';
+  id: number;
+  secondsPerStep: number;
+  evaluations: number;
+}
+
+/** Pace worker → page: the measurement failed (one line). */
+export interface PaceErrorMessage {
+  type: 'pace-error';
+  id: number;
+  message: string;
+}
+
 export type Message =
   | LoadMessage
   | LoadRandomMessage
@@ -439,7 +477,10 @@ export type Message =
   | EvalResultsMessage
   | EvalErrorMessage
   | PoolFaultMessage
-  | EvalFaultMessage;
+  | EvalFaultMessage
+  | PaceMeasureMessage
+  | PaceMeasuredMessage
+  | PaceErrorMessage;
 
 /** What the page sends the simulation worker. */
 export type ToWorker = Extract<Message, { type: 'load' | 'load-random' | 'follow' | 'frame' }>;
@@ -457,6 +498,10 @@ export type FromTrainCoordinator = Extract<Message, { type: 'train-snapshot' | '
 export type ToEvaluator = Extract<Message, { type: 'eval-batch' | 'eval-brains' | 'eval-fault' }>;
 /** What a pool worker sends the coordinator. */
 export type FromEvaluator = Extract<Message, { type: 'eval-ready' | 'eval-results' | 'eval-error' }>;
+/** What the page sends the pace worker. */
+export type ToPace = Extract<Message, { type: 'pace-measure' }>;
+/** What the pace worker sends the page. */
+export type FromPace = Extract<Message, { type: 'pace-measured' | 'pace-error' }>;
 
 /** The default of an exhaustive switch: unreachable by the types, loud if reached at run time. */
 export function assertNever(value: never): never {
@@ -506,6 +551,9 @@ export function transferables(msg: Message): ArrayBuffer[] {
     case 'eval-error':
     case 'pool-fault':
     case 'eval-fault':
+    case 'pace-measure':
+    case 'pace-measured':
+    case 'pace-error':
       return [];
     default:
       return assertNever(msg);

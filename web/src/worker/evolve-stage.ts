@@ -42,7 +42,7 @@ export interface EvolveTypes {
 export type EvolveDeps = CoordinatorDeps<EvolveTypes>;
 
 /** The evaluation settings of a settings JSON (`Evolution.settings_json()`). */
-function evalSettings(settingsJson: string): EvalSettings {
+export function evalSettings(settingsJson: string): EvalSettings {
   const s = JSON.parse(settingsJson) as { steps?: unknown; dt?: unknown; drag_form?: unknown; physics?: unknown; heading_window?: unknown };
   if (typeof s.steps !== 'number' || typeof s.dt !== 'number') throw new Error('settings: no steps or dt');
   return {

@@ -1,0 +1,225 @@
+// How long a run will take on this machine, and how long it has left: pure
+// arithmetic over a measured pace (tests/web/estimate.test.ts). The pace is
+// wall seconds one evaluation worker takes per simulated step of one
+// individual, measured here (a short timed evaluation in a worker,
+// worker/pace.ts) or kept from the last run (PaceStore); nothing in the page
+// states a duration of its own. A run's size is population × generations ×
+// steps, shared among its workers. The wall clock only measures: the
+// simulation never reads it.
+
+/** A run's size. */
+export interface RunSize {
+  population: number;
+  generations: number;
+  steps: number;
+}
+
+/** Where a pace came from. */
+export type PaceSource = 'probe' | 'run';
+
+export interface Pace {
+  /** Wall seconds one worker takes per step of one individual. */
+  secondsPerStep: number;
+  source: PaceSource;
+}
+
+/** Seconds a run of `size` takes at `pace` with `workers` evaluation workers, at full speed. */
+export function estimateSeconds(secondsPerStep: number, size: RunSize, workers: number): number {
+  return (secondsPerStep * size.population * size.generations * size.steps) / Math.max(1, workers);
+}
+
+/** A pace from a run: `busySeconds` of evaluating by `workers` workers for `generations` of `population` × `steps`. */
+export function paceOfRun(busySeconds: number, workers: number, generations: number, population: number, steps: number): number | null {
+  const work = generations * population * steps;
+  if (!(busySeconds > 0) || !(work > 0)) return null;
+  return (busySeconds * Math.max(1, workers)) / work;
+}
+
+/**
+ * A duration in words, rounded as an estimate deserves: "under 5 s", "40 s",
+ * "1 min 30 s", "12 min", "1 h 20 min".
+ */
+export function formatDuration(seconds: number): string {
+  if (!Number.isFinite(seconds) || seconds < 0) return '–';
+  if (seconds < 5) return 'under 5 s';
+  if (seconds < 60) return `${Math.round(seconds / 5) * 5} s`;
+  if (seconds < 600) {
+    const s10 = Math.round(seconds / 10) * 10;
+    const m = Math.floor(s10 / 60);
+    const s = s10 % 60;
+    return s === 0 ? `${m} min` : `${m} min ${s} s`;
+  }
+  const minutes = Math.round(seconds / 60);
+  if (minutes < 60) return `${minutes} min`;
+  const h = Math.floor(minutes / 60);
+  const m = minutes % 60;
+  return m === 0 ? `${h} h` : `${h} h ${m} min`;
+}
+
+/** "40 × 30 generations × 300 steps". */
+export function sizeText(size: RunSize): string {
+  return `population ${size.population} × ${size.generations} generation${size.generations === 1 ? '' : 's'} × ${size.steps} steps`;
+}
+
+function workersText(workers: number): string {
+  return `${workers} worker${workers === 1 ? '' : 's'}`;
+}
+
+/**
+ * The line before a run: how long it will take here, from `pace` (null: not
+ * measured yet). `watchSeconds`: the least a watched generation is held (the
+ * watch box ticked), else 0.
+ */
+export function estimateText(pace: Pace | null, size: RunSize, workers: number, watchSeconds: number): string {
+  if (pace === null) return `Measuring this machine’s pace for ${sizeText(size)}…`;
+  const t = estimateSeconds(pace.secondsPerStep, size, workers);
+  const from = pace.source === 'run' ? 'at the pace of the last run here' : 'at the pace of a timed test run just now';
+  const watch = watchSeconds > 0 ? ` Watching each generation adds at least ${formatDuration(watchSeconds * size.generations)}.` : '';
+  return `About ${formatDuration(t)} on this machine with ${workersText(workers)} (${sizeText(size)}, ${from}).${watch}`;
+}
+
+/** What a run under way has done, for its time left. */
+export interface RunProgress {
+  /** Generations of the run, all told. */
+  generations: number;
+  /** Generations done (a fraction for the one under way: its evaluations back over its evaluations). */
+  done: number;
+  /** Generations that were done when this page started or resumed the run. */
+  doneAtStart: number;
+  /** Seconds spent evaluating since then (pauses and watching left out). */
+  busySeconds: number;
+  /** Seconds spent holding for watched champions, and how many holds. */
+  watchSeconds: number;
+  watched: number;
+  /** Watch mode is on now; `watchMinSeconds` is the least a hold lasts. */
+  watching: boolean;
+  watchMinSeconds: number;
+}
+
+/**
+ * Seconds left of a run: its own pace so far over what is left, plus the
+ * holds still to come if it is watched (at their mean so far, at least the
+ * minimum); `fallback` (seconds per generation, from the measured pace) while
+ * nothing is done yet. Null when there is neither.
+ */
+export function secondsLeft(p: RunProgress, fallbackPerGeneration: number | null): number | null {
+  const left = Math.max(0, p.generations - p.done);
+  const did = p.done - p.doneAtStart;
+  let evaluating: number;
+  if (did > 0 && p.busySeconds > 0) evaluating = (p.busySeconds / did) * left;
+  else if (fallbackPerGeneration !== null) evaluating = fallbackPerGeneration * left;
+  else return null;
+  const holdsLeft = p.watching ? Math.max(0, Math.ceil(left - 1e-9)) : 0;
+  const perHold = p.watched > 0 ? Math.max(p.watchMinSeconds, p.watchSeconds / p.watched) : p.watchMinSeconds;
+  return evaluating + holdsLeft * perHold;
+}
+
+/** The line during a run. */
+export function timeLeftText(seconds: number | null, fromRun: boolean): string {
+  if (seconds === null) return 'Time left: measuring…';
+  return `About ${formatDuration(seconds)} left (${fromRun ? 'at this run’s pace so far' : 'estimated from the measured pace'}).`;
+}
+
+/** The line after a run. */
+export function tookText(seconds: number, workers: number): string {
+  return `This run took ${formatDuration(seconds)} here with ${workersText(workers)}.`;
+}
+
+/** What a run is doing now, for RunClock. */
+export type ClockState = 'off' | 'busy' | 'watch';
+
+/**
+ * Splits a run's wall time (ms from the caller's clock) into evaluating and
+ * holding for watched champions; pauses count as neither. Told every change
+ * of state; pure apart from the times it is given.
+ */
+export class RunClock {
+  #state: ClockState = 'off';
+  #since = 0;
+  #busy = 0;
+  #watch = 0;
+  #holds = 0;
+
+  /** From `now` on the run is in `state`. */
+  set(state: ClockState, now: number): void {
+    this.#add(now);
+    if (state === 'watch' && this.#state !== 'watch') this.#holds++;
+    this.#state = state;
+    this.#since = now;
+  }
+
+  /** Starts again from nothing. */
+  reset(): void {
+    this.#state = 'off';
+    this.#busy = 0;
+    this.#watch = 0;
+    this.#holds = 0;
+  }
+
+  #add(now: number): void {
+    const dt = Math.max(0, now - this.#since);
+    if (this.#state === 'busy') this.#busy += dt;
+    else if (this.#state === 'watch') this.#watch += dt;
+  }
+
+  get state(): ClockState {
+    return this.#state;
+  }
+
+  /** Seconds evaluating, holding and the holds begun, up to `now`. */
+  read(now: number): { busySeconds: number; watchSeconds: number; watched: number } {
+    const dt = Math.max(0, now - this.#since);
+    return {
+      busySeconds: (this.#busy + (this.#state === 'busy' ? dt : 0)) / 1000,
+      watchSeconds: (this.#watch + (this.#state === 'watch' ? dt : 0)) / 1000,
+      watched: this.#holds,
+    };
+  }
+}
+
+/** Where paces are kept (localStorage, or a Map in tests). */
+export interface PaceStorage {
+  getItem(key: string): string | null;
+  setItem(key: string, value: string): void;
+}
+
+const PACE_KEY = 'evoswim.pace.v1';
+
+/**
+ * The last run's pace of each kind of run (a stage, its physics, for stage 2
+ * its creature), kept in the browser so that the next estimate starts from
+ * it. Unreadable or missing storage: nothing kept, nothing thrown.
+ */
+export class PaceStore {
+  readonly #storage: PaceStorage | null;
+
+  constructor(storage: PaceStorage | null) {
+    this.#storage = storage;
+  }
+
+  #all(): Record<string, { secondsPerStep: number; at: string }> {
+    try {
+      const v = JSON.parse(this.#storage?.getItem(PACE_KEY) ?? '{}') as unknown;
+      return v !== null && typeof v === 'object' ? (v as Record<string, { secondsPerStep: number; at: string }>) : {};
+    } catch {
+      return {};
+    }
+  }
+
+  /** The pace kept for `kind`, or null. */
+  get(kind: string): number | null {
+    const p = this.#all()[kind]?.secondsPerStep;
+    return typeof p === 'number' && Number.isFinite(p) && p > 0 ? p : null;
+  }
+
+  put(kind: string, secondsPerStep: number, at: Date = new Date()): void {
+    if (!(secondsPerStep > 0) || !Number.isFinite(secondsPerStep)) return;
+    const all = this.#all();
+    all[kind] = { secondsPerStep, at: at.toISOString() };
+    try {
+      this.#storage?.setItem(PACE_KEY, JSON.stringify(all));
+    } catch {
+      // storage full or refused: the next estimate measures again
+    }
+  }
+}
