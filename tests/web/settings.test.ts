@@ -3,7 +3,7 @@ import { DEFAULT_SETTINGS, MAX_PAGE_WORKERS, parseWhole, settingsFromFields, set
 
 describe('the page’s stage-1 settings', () => {
   it('default to the paper’s run', () => {
-    expect(DEFAULT_SETTINGS).toEqual({ seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false });
+    expect(DEFAULT_SETTINGS).toEqual({ seed: 1, population: 30, generations: 30, steps: 500, phase_shift: false });
   });
 
   it('read whole numbers in range, and name the field of a bad one', () => {

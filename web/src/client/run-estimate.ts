@@ -25,8 +25,8 @@ import { element } from './dom';
 
 /** Steps each timed evaluation simulates at most (fewer when the run's are fewer). */
 const PROBE_STEPS = 200;
-/** A run's pace is kept only after this much evaluating (shorter runs say little). */
-const KEEP_AFTER_SECONDS = 3;
+/** A run's pace is kept only after this much evaluating (a shorter one is mostly its start-up). */
+const KEEP_AFTER_SECONDS = 1;
 /** A measurement that fails (the creature or path not loaded yet) is tried this many times, this far apart. */
 const MEASURE_TRIES = 3;
 const RETRY_MS = 2000;
@@ -148,14 +148,14 @@ export class RunEstimate {
     this.render();
   }
 
-  /** The pace for the run about to start, or null (a measurement is then under way). */
-  pace(): Pace | null {
+  /** The pace for the run about to start, or null (with `measure`, a measurement is then under way). */
+  pace(measure = true): Pace | null {
     const kind = this.#spec.kind();
     const kept = this.#store.get(kind);
     if (kept !== null) return { secondsPerStep: kept, source: 'run' };
     const measured = this.#measured.get(kind);
     if (measured !== undefined) return { secondsPerStep: measured, source: 'probe' };
-    if (this.#ready) this.#measure(kind);
+    if (this.#ready && measure) this.#measure(kind);
     return null;
   }
 
@@ -237,7 +237,8 @@ export class RunEstimate {
     if (s.phase === 'running') {
       const size = s.size ?? spec.size() ?? spec.lesson;
       const c = this.#clock.read(performance.now());
-      const pace = this.pace();
+      // No measuring during a run: it would slow the run, and the run's own pace is better.
+      const pace = this.pace(false);
       const perGeneration = pace === null ? null : estimateSeconds(pace.secondsPerStep, { ...size, generations: 1 }, workers);
       const left = secondsLeft(
         { generations: size.generations, done: s.done, doneAtStart: this.#doneAtStart, ...c, watching: spec.watching(), watchMinSeconds: WATCH_MIN_SECONDS },
@@ -264,7 +265,7 @@ export class RunEstimate {
     const spec = this.#spec;
     const toLesson = sameSize(spec.size(), spec.paper);
     const target = toLesson ? spec.lesson : spec.paper;
-    const pace = this.#state.phase === 'running' ? null : this.pace();
+    const pace = this.pace(this.#state.phase !== 'running');
     const time = pace === null ? '' : `, about ${formatDuration(estimateSeconds(pace.secondsPerStep, target, workers))}`;
     const what = `${target.population} × ${target.generations} × ${target.steps}`;
     const label = toLesson ? `Back to the lesson’s size (${what}${time})` : `Paper’s budget (${what}${time})`;

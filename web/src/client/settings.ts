@@ -10,7 +10,7 @@ import { GENERATIONS_RANGE, MAX_STEPS, POPULATION_RANGE } from '../shared/core-t
  * 2-core laptop (README, "Evolving in the page"; BENCHMARKS.md, "The page's
  * default runs"). The paper's budget is one click away (PAPER_SETTINGS).
  */
-export const DEFAULT_SETTINGS: EvolveSettings = { seed: 1, population: 40, generations: 40, steps: 500, phase_shift: false };
+export const DEFAULT_SETTINGS: EvolveSettings = { seed: 1, population: 30, generations: 30, steps: 500, phase_shift: false };
 
 /** The paper's run: population 100 for 100 generations of 500 steps (the command line's defaults). */
 export const PAPER_SETTINGS: EvolveSettings = { seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false };

@@ -1,0 +1,213 @@
+// How long a run takes, before and during it (web/src/client/estimate.ts): the
+// arithmetic over a measured pace, the words, and the split of a run's wall
+// time into evaluating and watching. Pure: no clock is read here.
+import { describe, expect, it } from 'vitest';
+import {
+  estimateSeconds,
+  estimateText,
+  formatDuration,
+  paceOfRun,
+  PaceStore,
+  RunClock,
+  secondsLeft,
+  sizeText,
+  timeLeftText,
+  tookText,
+  type RunProgress,
+} from '../../web/src/client/estimate';
+import { DEFAULT_SETTINGS, PAPER_SETTINGS } from '../../web/src/client/settings';
+
+const LESSON = { population: 40, generations: 40, steps: 500 };
+
+describe('estimateSeconds', () => {
+  it('is the pace times population × generations × steps, shared among the workers', () => {
+    expect(estimateSeconds(1e-4, LESSON, 1)).toBeCloseTo(80, 9);
+    expect(estimateSeconds(1e-4, LESSON, 2)).toBeCloseTo(40, 9);
+    expect(estimateSeconds(1e-4, { ...LESSON, population: 80 }, 2)).toBeCloseTo(80, 9);
+    expect(estimateSeconds(1e-4, { ...LESSON, generations: 20 }, 1)).toBeCloseTo(40, 9);
+    expect(estimateSeconds(1e-4, { ...LESSON, steps: 1000 }, 1)).toBeCloseTo(160, 9);
+  });
+
+  it('counts at least one worker', () => {
+    expect(estimateSeconds(1e-4, LESSON, 0)).toBe(estimateSeconds(1e-4, LESSON, 1));
+  });
+
+  it('gives back the pace a run was measured at', () => {
+    const pace = paceOfRun(80, 1, 40, 40, 500);
+    expect(pace).toBeCloseTo(1e-4, 12);
+    // The same run on 2 workers in half the time is the same pace a worker.
+    expect(paceOfRun(40, 2, 40, 40, 500)).toBeCloseTo(1e-4, 12);
+    expect(estimateSeconds(pace!, LESSON, 1)).toBeCloseTo(80, 9);
+  });
+
+  it('has no pace for a run that did nothing', () => {
+    expect(paceOfRun(0, 1, 40, 40, 500)).toBeNull();
+    expect(paceOfRun(10, 1, 0, 40, 500)).toBeNull();
+    expect(paceOfRun(Number.NaN, 1, 1, 40, 500)).toBeNull();
+  });
+});
+
+describe('formatDuration', () => {
+  it('rounds as an estimate deserves', () => {
+    expect(formatDuration(0)).toBe('under 5 s');
+    expect(formatDuration(4.9)).toBe('under 5 s');
+    expect(formatDuration(12)).toBe('10 s');
+    expect(formatDuration(38)).toBe('40 s');
+    expect(formatDuration(59)).toBe('60 s');
+    expect(formatDuration(60)).toBe('1 min');
+    expect(formatDuration(94)).toBe('1 min 30 s');
+    expect(formatDuration(117)).toBe('2 min');
+    expect(formatDuration(599)).toBe('10 min');
+    expect(formatDuration(735)).toBe('12 min');
+    expect(formatDuration(3600)).toBe('1 h');
+    expect(formatDuration(4800)).toBe('1 h 20 min');
+  });
+
+  it('shows a dash for what is no duration', () => {
+    for (const x of [Number.NaN, Number.POSITIVE_INFINITY, -1]) expect(formatDuration(x)).toBe('–');
+  });
+});
+
+describe('estimateText', () => {
+  it('says the time, the workers, the size and where the pace came from', () => {
+    const probe = estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 0);
+    expect(probe).toBe('About 1 min 20 s on this machine with 1 worker (population 40 × 40 generations × 500 steps, at the pace of a timed test run just now).');
+    const run = estimateText({ secondsPerStep: 1e-4, source: 'run' }, LESSON, 2, 0);
+    expect(run).toBe('About 40 s on this machine with 2 workers (population 40 × 40 generations × 500 steps, at the pace of the last run here).');
+  });
+
+  it('changes with the population, generations, steps and workers', () => {
+    const pace = { secondsPerStep: 1e-4, source: 'probe' as const };
+    const base = estimateText(pace, LESSON, 1, 0);
+    const changed = [
+      estimateText(pace, { ...LESSON, population: 100 }, 1, 0),
+      estimateText(pace, { ...LESSON, generations: 100 }, 1, 0),
+      estimateText(pace, { ...LESSON, steps: 1000 }, 1, 0),
+      estimateText(pace, LESSON, 4, 0),
+    ];
+    for (const text of changed) expect(text).not.toBe(base);
+    expect(changed[0]).toMatch(/^About 3 min 20 s .*\(population 100 × 40 generations/);
+    expect(changed[3]).toMatch(/^About 20 s on this machine with 4 workers/);
+  });
+
+  it('adds the least time watching takes when the watch box is ticked', () => {
+    expect(estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 2)).toMatch(/Watching each generation adds at least 1 min 20 s\.$/);
+  });
+
+  it('says it is measuring while there is no pace', () => {
+    expect(estimateText(null, LESSON, 1, 0)).toBe(`Measuring this machine’s pace for ${sizeText(LESSON)}…`);
+  });
+
+  it('has no duration of its own: with no pace it states none', () => {
+    expect(estimateText(null, LESSON, 1, 2)).not.toMatch(/[0-9] (s|min|h)\b/);
+  });
+});
+
+function progress(p: Partial<RunProgress>): RunProgress {
+  return { generations: 40, done: 0, doneAtStart: 0, busySeconds: 0, watchSeconds: 0, watched: 0, watching: false, watchMinSeconds: 2, ...p };
+}
+
+describe('secondsLeft', () => {
+  it('is the run’s own pace so far over what is left', () => {
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20 }), null)).toBeCloseTo(60, 9);
+    expect(secondsLeft(progress({ done: 10.5, busySeconds: 21 }), 99)).toBeCloseTo(59, 9);
+  });
+
+  it('counts from where this page started a resumed run', () => {
+    expect(secondsLeft(progress({ done: 30, doneAtStart: 20, busySeconds: 20 }), null)).toBeCloseTo(20, 9);
+  });
+
+  it('falls back on the measured pace before anything is done, and on nothing without one', () => {
+    expect(secondsLeft(progress({}), 2)).toBeCloseTo(80, 9);
+    expect(secondsLeft(progress({ done: 20, doneAtStart: 20 }), 2)).toBeCloseTo(40, 9);
+    expect(secondsLeft(progress({}), null)).toBeNull();
+  });
+
+  it('adds the holds still to come while watched, at their mean and at least the minimum', () => {
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, watching: true }), null)).toBeCloseTo(60 + 30 * 2, 9);
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, watching: true, watched: 10, watchSeconds: 30 }), null)).toBeCloseTo(60 + 30 * 3, 9);
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, watching: true, watched: 10, watchSeconds: 5 }), null)).toBeCloseTo(60 + 30 * 2, 9);
+    // Watch mode turned off: no more holds.
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, watching: false, watched: 10, watchSeconds: 30 }), null)).toBeCloseTo(60, 9);
+  });
+
+  it('is nothing once the run is done', () => {
+    expect(secondsLeft(progress({ done: 40, busySeconds: 80, watching: true }), null)).toBe(0);
+  });
+
+  it('reads as words', () => {
+    expect(timeLeftText(65, true)).toBe('About 1 min 10 s left (at this run’s pace so far).');
+    expect(timeLeftText(65, false)).toBe('About 1 min 10 s left (estimated from the measured pace).');
+    expect(timeLeftText(null, false)).toBe('Time left: measuring…');
+    expect(tookText(93, 1)).toBe('This run took 1 min 30 s here with 1 worker.');
+  });
+});
+
+describe('RunClock', () => {
+  it('splits the wall time into evaluating and watching, and leaves pauses out', () => {
+    const clock = new RunClock();
+    clock.set('busy', 1000);
+    clock.set('watch', 3000); // 2 s evaluating
+    clock.set('busy', 4500); // 1.5 s watching
+    clock.set('off', 5000); // 0.5 s evaluating, then paused
+    clock.set('busy', 9000); // 4 s paused
+    expect(clock.read(10_000)).toEqual({ busySeconds: 3.5, watchSeconds: 1.5, watched: 1 });
+    clock.set('watch', 10_000);
+    clock.set('watch', 10_500); // still the same hold
+    expect(clock.read(11_000)).toEqual({ busySeconds: 3.5, watchSeconds: 2.5, watched: 2 });
+  });
+
+  it('starts again from nothing', () => {
+    const clock = new RunClock();
+    clock.set('busy', 0);
+    clock.set('off', 5000);
+    clock.reset();
+    expect(clock.read(9000)).toEqual({ busySeconds: 0, watchSeconds: 0, watched: 0 });
+  });
+});
+
+describe('PaceStore', () => {
+  function memory(): Map<string, string> & { getItem(k: string): string | null; setItem(k: string, v: string): void } {
+    const m = new Map<string, string>() as Map<string, string> & { getItem(k: string): string | null; setItem(k: string, v: string): void };
+    m.getItem = (k) => m.get(k) ?? null;
+    m.setItem = (k, v) => void m.set(k, v);
+    return m;
+  }
+
+  it('keeps the last pace of each kind of run', () => {
+    const storage = memory();
+    const store = new PaceStore(storage);
+    expect(store.get('evolve {}')).toBeNull();
+    store.put('evolve {}', 1e-4);
+    store.put('train a {}', 5e-4);
+    store.put('evolve {}', 2e-4);
+    expect(new PaceStore(storage).get('evolve {}')).toBe(2e-4);
+    expect(new PaceStore(storage).get('train a {}')).toBe(5e-4);
+    expect(new PaceStore(storage).get('train b {}')).toBeNull();
+  });
+
+  it('keeps nothing that is no pace, and survives unreadable or missing storage', () => {
+    const storage = memory();
+    const store = new PaceStore(storage);
+    store.put('x', 0);
+    store.put('y', Number.NaN);
+    expect(store.get('x')).toBeNull();
+    expect(store.get('y')).toBeNull();
+    storage.set('evoswim.pace.v1', '{not json');
+    expect(store.get('x')).toBeNull();
+    store.put('x', 1e-4);
+    expect(store.get('x')).toBe(1e-4);
+    const none = new PaceStore(null);
+    none.put('x', 1);
+    expect(none.get('x')).toBeNull();
+    const full = new PaceStore({ getItem: () => null, setItem: () => { throw new Error('QuotaExceededError'); } });
+    expect(() => full.put('x', 1)).not.toThrow();
+  });
+});
+
+describe('the page’s run sizes', () => {
+  it('start at the lesson’s size, with the paper’s budget one click away', () => {
+    expect(DEFAULT_SETTINGS).toEqual({ seed: 1, population: 30, generations: 30, steps: 500, phase_shift: false });
+    expect(PAPER_SETTINGS).toEqual({ seed: 1, population: 100, generations: 100, steps: 500, phase_shift: false });
+  });
+});
