@@ -35,7 +35,7 @@ describe('the run panels tell the time', () => {
     await waitFor('stage 1’s estimate', matches, ['evolve-estimate', ESTIMATE.source]);
     await waitFor('stage 2’s estimate', matches, ['train-estimate', ESTIMATE.source]);
     assert.match(await text('evolve-estimate'), /\(population 30 × 30 generations × 500 steps, at the pace of a timed test run just now\)/);
-    assert.match(await text('train-estimate'), /\(population 20 × 12 generations × 600 steps, at the pace of a timed test run just now\)/);
+    assert.match(await text('train-estimate'), /\(population 20 × 10 generations × 600 steps, at the pace of a timed test run just now\)/);
     // Watch mode is on by default: the least it adds is said.
     assert.match(await text('evolve-estimate'), /Watching each generation adds at least 1 min\.$/);
     assert.match(await text('evolve-budget'), /^Paper’s budget \(100 × 100 × 500, about .+\)$/);
@@ -60,7 +60,7 @@ describe('the run panels tell the time', () => {
     await waitFor('stage 2’s paper budget', matches, ['train-estimate', 'population 200 × 100 generations × 1000 steps']);
     assert.deepEqual(await Promise.all(['train-population', 'train-generations', 'train-steps'].map((id) => page.getByTestId(id).inputValue())), ['200', '100', '1000']);
     await page.getByTestId('train-budget').click();
-    await waitFor('stage 2 back to the lesson', matches, ['train-estimate', 'population 20 × 12 generations × 600 steps']);
+    await waitFor('stage 2 back to the lesson', matches, ['train-estimate', 'population 20 × 10 generations × 600 steps']);
   });
 
   it('follows the sizes typed, and the watch box', async () => {
@@ -68,7 +68,7 @@ describe('the run panels tell the time', () => {
     await page.getByTestId('evolve-generations').fill('5');
     await page.getByTestId('evolve-steps').fill('500');
     await waitFor('the typed size is estimated', matches, ['evolve-estimate', '^About .*\\(population 10 × 5 generations × 500 steps, ']);
-    await page.getByTestId('evolve-population').fill('x');
+    await page.getByTestId('evolve-population').fill('1'); // below the least population
     await waitFor('a bad size says so', matches, ['evolve-estimate', 'whole numbers in range']);
     await page.getByTestId('evolve-population').fill('10');
     await waitFor('and back', matches, ['evolve-estimate', '\\(population 10 × 5 generations × 500 steps, ']);

@@ -1,7 +1,7 @@
 // The pace measurement (web/src/worker/pace.ts) with a fake wasm module and a
 // fake clock: what it evaluates, what it times, and what it answers.
 import { describe, expect, it } from 'vitest';
-import { measurePace, median, PACE_BUDGET_MS, PACE_MIN_EVALUATIONS, type PaceDeps } from '../../web/src/worker/pace';
+import { measurePace, PACE_BUDGET_MS, PACE_MIN_EVALUATIONS, type PaceDeps } from '../../web/src/worker/pace';
 import type { PaceMeasureMessage } from '../../web/src/shared/protocol';
 
 /** A fake module whose evaluation of genome `g<i>` takes `costs[i]` ms a step on the fake clock. */
@@ -35,19 +35,21 @@ function fake(costs: number[]) {
 const MSG: PaceMeasureMessage = { type: 'pace-measure', id: 7, stage: 'evolve', settings: JSON.stringify({ seed: 3, population: 40, generations: 40, steps: 500, phase_shift: false }), steps: 200 };
 
 describe('measurePace', () => {
-  it('times the run’s own first individuals for the steps asked, after an untimed warm-up, and answers the median pace', () => {
-    // 1 ms a step each: 200 ms an evaluation; the warm-up takes two (250 ms), then the rest are timed until the budget is spent.
+  it('times the run’s own first individuals for the steps asked, after an untimed warm-up, and answers their mean pace', () => {
+    // 1 ms a step: 200 ms an evaluation. The first (6 s) is the warm-up and is not counted; then
+    // g1, g2, g3 are timed (1.2 s, past the budget once the minimum is done).
     const costs = Array.from({ length: 24 }, () => 1);
-    costs[5] = 50; // one heavy body: the median does not follow it
+    costs[0] = 30;
+    costs[3] = 4; // a heavy body among the timed ones: counted
     const { deps, calls, made } = fake(costs);
     const answer = measurePace(deps, MSG);
-    expect(answer).toEqual({ type: 'pace-measured', id: 7, secondsPerStep: 1e-3, evaluations: expect.any(Number) });
+    expect(answer).toEqual({ type: 'pace-measured', id: 7, secondsPerStep: expect.closeTo((1 + 1 + 4) / 3 / 1000, 12), evaluations: 3 });
     expect(JSON.parse(made[0]!)).toEqual({ seed: 3, population: 24, generations: 1, steps: 200, phase_shift: false });
     expect(calls.every((c) => c.steps === 200 && c.dt === 0.05 && c.cull === null)).toBe(true);
-    expect(calls.map((c) => c.genome).slice(0, 3)).toEqual(['g0', 'g1', 'g2']);
+    expect(calls.map((c) => c.genome)).toEqual(['g0', 'g1', 'g2', 'g3']);
     const timed = answer.type === 'pace-measured' ? answer.evaluations : 0;
     expect(timed).toBeGreaterThanOrEqual(PACE_MIN_EVALUATIONS);
-    expect(calls.length - timed).toBe(2);
+    expect(calls.length - timed).toBe(1);
   });
 
   it('times at least the minimum, however slow', () => {
@@ -68,9 +70,16 @@ describe('measurePace', () => {
     expect(measurePace(deps, { ...MSG, stage: 'train' })).toEqual({ type: 'pace-error', id: 7, message: 'stage 2 needs a creature and a path' });
     expect(measurePace({ ...deps, individuals: () => { throw new Error('settings: population\nout of range'); } }, MSG)).toEqual({ type: 'pace-error', id: 7, message: 'settings: population out of range' });
   });
+});
 
-  it('takes the median', () => {
-    expect(median([3, 1, 2])).toBe(2);
-    expect(median([4, 1, 3, 2])).toBe(2.5);
+describe('measurePace’s warm-up', () => {
+  it('warms up for PACE_WARM_UP_MS before timing, on quick evaluations', async () => {
+    const { PACE_WARM_UP_MS } = await import('../../web/src/worker/pace');
+    // 0.25 ms a step: 50 ms an evaluation; 5 warm the engine up (250 ms), then 16 are timed (800 ms).
+    const { deps, calls } = fake(Array.from({ length: 24 }, () => 0.25));
+    const answer = measurePace(deps, MSG);
+    expect(PACE_WARM_UP_MS).toBe(250);
+    expect(answer).toEqual({ type: 'pace-measured', id: 7, secondsPerStep: expect.closeTo(0.25e-3, 12), evaluations: 16 });
+    expect(calls.length).toBe(21);
   });
 });

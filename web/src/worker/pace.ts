@@ -2,7 +2,8 @@
 // the page is about to start, timed. Each evaluation is the one the pool's
 // workers make (eval.worker.ts): stage 1's `evaluate_json` of the first
 // individuals of `new Evolution(settings)`, stage 2's `evaluate_brain` of the
-// first brains of `new Training(settings, genome, path)`. The simulation takes
+// first brains of `new Training(settings, genome, path)`, after an untimed
+// warm-up (the engine compiles the module's hot code as it first runs it). The simulation takes
 // its fixed steps as always; the wall clock only times them, for the page's
 // estimate of how long a run will take (client/estimate.ts). Apart from the
 // worker scope so that tests give it fakes (tests/web/pace.test.ts).
@@ -31,35 +32,27 @@ export const PACE_WARM_UP_MS = 250;
 /** Once this much wall time is spent timing (and the minimum done), the measurement ends. */
 export const PACE_BUDGET_MS = 800;
 
-/** The median of `xs` (not empty). */
-export function median(xs: readonly number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const m = s.length >> 1;
-  return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
-}
-
 /**
  * Runs `one(i)` for i = 0, 1, ... below `count`: untimed for PACE_WARM_UP_MS
  * (at least once, and leaving PACE_MIN_EVALUATIONS), then each timed, until
- * PACE_BUDGET_MS is spent. The pace is the median evaluation's: a few random
- * bodies cost many times the rest (parts that lean on each other), and a run
- * culls most of them early, so the mean of a handful would say more of the
- * handful than of the run.
+ * PACE_BUDGET_MS is spent. The pace is the timed evaluations' wall time over
+ * their steps (their mean): what a generation of them costs. A run's later
+ * generations cost more a step than these first random ones (BENCHMARKS.md,
+ * "The page's default runs"), which the last run's pace, kept, then tells.
  */
 function timed(count: number, steps: number, now: () => number, one: (i: number) => void): { secondsPerStep: number; evaluations: number } {
   let i = 0;
   const warm = now();
   do one(i++);
   while (i < count - PACE_MIN_EVALUATIONS && now() - warm < PACE_WARM_UP_MS);
-  const paces: number[] = [];
+  let n = 0;
   const start = now();
-  while (i < count && (paces.length < PACE_MIN_EVALUATIONS || now() - start < PACE_BUDGET_MS)) {
-    const t = now();
+  while (i < count && (n < PACE_MIN_EVALUATIONS || now() - start < PACE_BUDGET_MS)) {
     one(i++);
-    paces.push((now() - t) / 1000 / steps);
+    n++;
   }
-  if (paces.length === 0) throw new Error('nothing was timed');
-  return { secondsPerStep: median(paces), evaluations: paces.length };
+  if (n === 0) throw new Error('nothing was timed');
+  return { secondsPerStep: (now() - start) / 1000 / (n * steps), evaluations: n };
 }
 
 /** Answers one `pace-measure`. */
