@@ -3,6 +3,7 @@
 // time into evaluating and watching. Pure: no clock is read here.
 import { describe, expect, it } from 'vitest';
 import {
+  estimateDetail,
   estimateSeconds,
   estimateText,
   formatDuration,
@@ -69,11 +70,9 @@ describe('formatDuration', () => {
 });
 
 describe('estimateText', () => {
-  it('says the time, the workers, the size and where the pace came from', () => {
-    const probe = estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 0);
-    expect(probe).toBe('About 1 min 20 s on this machine with 1 worker (population 40 × 40 generations × 500 steps, at the pace of a timed test run just now).');
-    const run = estimateText({ secondsPerStep: 1e-4, source: 'run' }, LESSON, 2, 0);
-    expect(run).toBe('About 40 s on this machine with 2 workers (population 40 × 40 generations × 500 steps, at the pace of the last run here).');
+  it('says the time and where the pace came from, in a few words', () => {
+    expect(estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 0)).toBe('About 1 min 20 s here (timed).');
+    expect(estimateText({ secondsPerStep: 1e-4, source: 'run' }, LESSON, 2, 0)).toBe('About 40 s here (last run’s pace).');
   });
 
   it('changes with the population, generations, steps and workers', () => {
@@ -86,20 +85,24 @@ describe('estimateText', () => {
       estimateText(pace, LESSON, 4, 0),
     ];
     for (const text of changed) expect(text).not.toBe(base);
-    expect(changed[0]).toMatch(/^About 3 min 20 s .*\(population 100 × 40 generations/);
-    expect(changed[3]).toMatch(/^About 20 s on this machine with 4 workers/);
+    expect(changed[0]).toBe('About 3 min 20 s here (timed).');
+    expect(changed[3]).toBe('About 20 s here (timed).');
   });
 
   it('adds the least time watching takes when the watch box is ticked', () => {
-    expect(estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 2)).toMatch(/Watching each generation adds at least 1 min 20 s\.$/);
+    expect(estimateText({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 2)).toBe('About 1 min 20 s here (timed); watched: +1 min 20 s.');
   });
 
-  it('says it is measuring while there is no pace', () => {
-    expect(estimateText(null, LESSON, 1, 0)).toBe(`Measuring this machine’s pace for ${sizeText(LESSON)}…`);
+  it('says it is measuring while there is no pace, and states no duration of its own', () => {
+    expect(estimateText(null, LESSON, 1, 2)).toBe('Measuring this machine’s pace…');
   });
 
-  it('has no duration of its own: with no pace it states none', () => {
-    expect(estimateText(null, LESSON, 1, 2)).not.toMatch(/[0-9] (s|min|h)\b/);
+  it('says the size, the pace and its source at length', () => {
+    expect(estimateDetail({ secondsPerStep: 1e-4, source: 'probe' }, LESSON, 1, 2)).toBe(
+      `${sizeText(LESSON)} with 1 worker: about 1 min 20 s on this machine at full speed, at the pace of a timed test run just now (100 µs a step of one individual in one worker); watching each generation adds at least 1 min 20 s`,
+    );
+    expect(estimateDetail({ secondsPerStep: 2.5e-6, source: 'run' }, LESSON, 2, 0)).toMatch(/at the pace of the last run here \(2\.5 µs a step/);
+    expect(estimateDetail(null, LESSON, 1, 0)).toBe('population 40 × 40 generations × 500 steps with 1 worker: measuring this machine’s pace with a short timed test');
   });
 });
 
@@ -136,10 +139,10 @@ describe('secondsLeft', () => {
   });
 
   it('reads as words', () => {
-    expect(timeLeftText(65, true)).toBe('About 1 min 10 s left (at this run’s pace so far).');
-    expect(timeLeftText(65, false)).toBe('About 1 min 10 s left (estimated from the measured pace).');
+    expect(timeLeftText(65, true)).toBe('About 1 min 10 s left.');
+    expect(timeLeftText(65, false)).toBe('About 1 min 10 s left (estimated).');
     expect(timeLeftText(null, false)).toBe('Time left: measuring…');
-    expect(tookText(93, 1)).toBe('This run took 1 min 30 s here with 1 worker.');
+    expect(tookText(93, 1)).toBe('Took 1 min 30 s, 1 worker.');
   });
 });
 

@@ -66,16 +66,25 @@ function workersText(workers: number): string {
 }
 
 /**
- * The line before a run: how long it will take here, from `pace` (null: not
- * measured yet). `watchSeconds`: the least a watched generation is held (the
- * watch box ticked), else 0.
+ * The line before a run, short enough for two lines of the panel: how long it
+ * will take here with the run's workers (named in the tooltip, estimateDetail), from `pace` (null: not measured yet). `watchSeconds`: the
+ * least a watched generation is held (the watch box ticked), else 0.
  */
 export function estimateText(pace: Pace | null, size: RunSize, workers: number, watchSeconds: number): string {
-  if (pace === null) return `Measuring this machine’s pace for ${sizeText(size)}…`;
+  if (pace === null) return 'Measuring this machine’s pace…';
   const t = estimateSeconds(pace.secondsPerStep, size, workers);
+  const watch = watchSeconds > 0 ? `; watched: +${formatDuration(watchSeconds * size.generations)}` : '';
+  return `About ${formatDuration(t)} here (${pace.source === 'run' ? 'last run’s pace' : 'timed'})${watch}.`;
+}
+
+/** The same at length (the line's tooltip): the size, the pace and where it came from. */
+export function estimateDetail(pace: Pace | null, size: RunSize, workers: number, watchSeconds: number): string {
+  const what = `${sizeText(size)} with ${workersText(workers)}`;
+  if (pace === null) return `${what}: measuring this machine’s pace with a short timed test`;
   const from = pace.source === 'run' ? 'at the pace of the last run here' : 'at the pace of a timed test run just now';
-  const watch = watchSeconds > 0 ? ` Watching each generation adds at least ${formatDuration(watchSeconds * size.generations)}.` : '';
-  return `About ${formatDuration(t)} on this machine with ${workersText(workers)} (${sizeText(size)}, ${from}).${watch}`;
+  const us = pace.secondsPerStep * 1e6;
+  const watch = watchSeconds > 0 ? `; watching each generation adds at least ${formatDuration(watchSeconds * size.generations)}` : '';
+  return `${what}: about ${formatDuration(estimateSeconds(pace.secondsPerStep, size, workers))} on this machine at full speed, ${from} (${us < 10 ? us.toFixed(1) : Math.round(us)} µs a step of one individual in one worker)${watch}`;
 }
 
 /** What a run under way has done, for its time left. */
@@ -114,15 +123,15 @@ export function secondsLeft(p: RunProgress, fallbackPerGeneration: number | null
   return evaluating + holdsLeft * perHold;
 }
 
-/** The line during a run. */
+/** The line during a run; `fromRun`: at the run's own pace so far (else the measured pace's estimate). */
 export function timeLeftText(seconds: number | null, fromRun: boolean): string {
   if (seconds === null) return 'Time left: measuring…';
-  return `About ${formatDuration(seconds)} left (${fromRun ? 'at this run’s pace so far' : 'estimated from the measured pace'}).`;
+  return `About ${formatDuration(seconds)} left${fromRun ? '' : ' (estimated)'}.`;
 }
 
 /** The line after a run. */
 export function tookText(seconds: number, workers: number): string {
-  return `This run took ${formatDuration(seconds)} here with ${workersText(workers)}.`;
+  return `Took ${formatDuration(seconds)}, ${workersText(workers)}.`;
 }
 
 /** What a run is doing now, for RunClock. */

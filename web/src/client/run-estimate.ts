@@ -7,6 +7,7 @@
 // (`<stage>-estimate`, `<stage>-budget`) and to the pace worker.
 import { errorText, type FromPace, type PaceMeasureMessage } from '../shared/protocol';
 import {
+  estimateDetail,
   estimateSeconds,
   estimateText,
   formatDuration,
@@ -234,6 +235,7 @@ export class RunEstimate {
     const s = this.#state;
     const workers = spec.workers();
     let text: string;
+    let title = '';
     if (s.phase === 'running') {
       const size = s.size ?? spec.size() ?? spec.lesson;
       const c = this.#clock.read(performance.now());
@@ -244,20 +246,25 @@ export class RunEstimate {
         { generations: size.generations, done: s.done, doneAtStart: this.#doneAtStart, ...c, watching: spec.watching(), watchMinSeconds: WATCH_MIN_SECONDS },
         perGeneration,
       );
-      text = timeLeftText(left, s.done > this.#doneAtStart && c.busySeconds > 0);
+      const fromRun = s.done > this.#doneAtStart && c.busySeconds > 0;
+      text = timeLeftText(left, fromRun);
+      title = `${fromRun ? 'At this run’s pace so far' : 'From the measured pace, until the run has a pace of its own'}${spec.watching() ? ', with the watch holds still to come' : ''}`;
     } else {
       const size = spec.size();
       const pace = this.pace();
       const failed = (this.#failed.get(spec.kind()) ?? 0) >= MEASURE_TRIES;
+      const watch = spec.watching() ? WATCH_MIN_SECONDS : 0;
       const before =
         size === null
-          ? 'The time a run takes shows here once its population, generations and steps are whole numbers in range.'
+          ? 'The time shows once the sizes are whole numbers in range.'
           : failed && pace === null
-            ? `This machine’s pace could not be measured (${this.#problem}).`
-            : estimateText(pace, size, workers, spec.watching() ? WATCH_MIN_SECONDS : 0);
+            ? `The pace could not be measured (${this.#problem}).`
+            : estimateText(pace, size, workers, watch);
       text = this.#took !== null ? `${tookText(this.#took, workers)} Next: ${before.replace(/^About/, 'about')}` : before;
+      title = size === null ? '' : estimateDetail(pace, size, workers, watch);
     }
     if (this.#line.textContent !== text) this.#line.textContent = text;
+    if (this.#line.title !== title) this.#line.title = title;
     this.#renderBudget(workers);
   }
 
@@ -266,13 +273,11 @@ export class RunEstimate {
     const toLesson = sameSize(spec.size(), spec.paper);
     const target = toLesson ? spec.lesson : spec.paper;
     const pace = this.pace(this.#state.phase !== 'running');
-    const time = pace === null ? '' : `, about ${formatDuration(estimateSeconds(pace.secondsPerStep, target, workers))}`;
-    const what = `${target.population} × ${target.generations} × ${target.steps}`;
-    const label = toLesson ? `Back to the lesson’s size (${what}${time})` : `Paper’s budget (${what}${time})`;
+    const time = pace === null ? '' : `: ${formatDuration(estimateSeconds(pace.secondsPerStep, target, workers))}`;
+    const label = toLesson ? `Lesson size${time}` : `Paper’s budget${time}`;
     if (this.#budget.textContent !== label) this.#budget.textContent = label;
-    this.#budget.title = toLesson
-      ? `Population ${target.population}, ${target.generations} generations of ${target.steps} steps: sized for a lesson`
-      : `Population ${target.population}, ${target.generations} generations of ${target.steps} steps, as in the paper`;
+    const title = `Puts ${toLesson ? 'the lesson’s size' : 'the paper’s budget'} in the form: population ${target.population}, ${target.generations} generations of ${target.steps} steps${pace === null ? '' : `, about ${formatDuration(estimateSeconds(pace.secondsPerStep, target, workers))} here with ${workers} worker${workers === 1 ? '' : 's'}`}`;
+    if (this.#budget.title !== title) this.#budget.title = title;
     this.#budget.disabled = this.#state.phase === 'running';
   }
 }
