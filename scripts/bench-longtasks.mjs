@@ -129,8 +129,11 @@ runCli(async (argv) => {
     await page.getByTestId('evolve-pause').click(); // paused: the last click continued; stop the CPU use
     await page.waitForFunction(() => window.__evoswim.evolution().phase === 'paused', null, { timeout: 60_000 });
 
-    // Stage 2 with the page's defaults (population 60, 800 steps), following the path.
+    // Stage 2 at population 60 and 800 steps (the page's defaults until issue 18, so that
+    // the figures in BENCHMARKS.md compare), following the path.
     await openAdvanced(page);
+    await page.getByTestId('train-population').fill('60');
+    await page.getByTestId('train-steps').fill('800');
     await page.getByTestId('train-generations').fill('100000');
     await page.getByTestId('train-start').click();
     await page.waitForFunction(() => window.__evoswim.training().phase === 'running', null, { timeout: 60_000 });
