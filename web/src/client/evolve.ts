@@ -195,8 +195,8 @@ export class EvolvePanel {
       watching: () => this.#parts.watch.checked,
       kind: () => `evolve ${JSON.stringify(host.extraSettings?.() ?? {})}`,
       subject: async () => {
-        const settings = this.#readSettings();
-        if (!settings) throw new Error('the settings are not valid');
+        // Read without the error line: Evolve says what is wrong when pressed.
+        const settings = settingsFromFields({ seed: ui.seed.value, population: ui.population.value, generations: ui.generations.value, steps: ui.steps.value, phase_shift: ui.phaseShift.checked });
         return { settings: JSON.stringify({ ...settings, ...host.extraSettings?.() }) };
       },
       inputs: [ui.fields, this.#parts.watch],

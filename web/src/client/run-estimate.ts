@@ -135,6 +135,7 @@ export class RunEstimate {
     });
     const changed = () => {
       this.#took = null;
+      this.#failed.clear(); // what failed may work now
       this.render();
     };
     for (const input of spec.inputs) {
@@ -251,7 +252,7 @@ export class RunEstimate {
       title = `${fromRun ? 'At this run’s pace so far' : 'From the measured pace, until the run has a pace of its own'}${spec.watching() ? ', with the watch holds still to come' : ''}`;
     } else {
       const size = spec.size();
-      const pace = this.pace();
+      const pace = size === null ? null : this.pace();
       const failed = (this.#failed.get(spec.kind()) ?? 0) >= MEASURE_TRIES;
       const watch = spec.watching() ? WATCH_MIN_SECONDS : 0;
       const before =
@@ -272,7 +273,7 @@ export class RunEstimate {
     const spec = this.#spec;
     const toLesson = sameSize(spec.size(), spec.paper);
     const target = toLesson ? spec.lesson : spec.paper;
-    const pace = this.pace(this.#state.phase !== 'running');
+    const pace = this.pace(false); // the line, rendered first, measures if need be
     const time = pace === null ? '' : `: ${formatDuration(estimateSeconds(pace.secondsPerStep, target, workers))}`;
     const label = toLesson ? `Lesson size${time}` : `Paper’s budget${time}`;
     if (this.#budget.textContent !== label) this.#budget.textContent = label;
