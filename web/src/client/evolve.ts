@@ -190,7 +190,11 @@ export class EvolvePanel {
           return null;
         }
       },
-      fill: (size) => this.#fill({ ...this.#settings, seed: Number(ui.seed.value) || this.#settings.seed, phase_shift: ui.phaseShift.checked, ...size }),
+      fill: (size) => {
+        ui.population.value = String(size.population);
+        ui.generations.value = String(size.generations);
+        ui.steps.value = String(size.steps);
+      },
       workers: () => this.#workers,
       watching: () => this.#parts.watch.checked,
       kind: () => `evolve ${JSON.stringify(host.extraSettings?.() ?? {})}`,
