@@ -9,6 +9,7 @@ import {
   formatDuration,
   paceOfRun,
   PaceStore,
+  RecentPace,
   RunClock,
   secondsLeft,
   sizeText,
@@ -134,6 +135,14 @@ describe('secondsLeft', () => {
     expect(secondsLeft(progress({ done: 10, busySeconds: 20, watching: false, watched: 10, watchSeconds: 30 }), null)).toBeCloseTo(60, 9);
   });
 
+  it('takes the recent pace when given: a run’s later generations cost more', () => {
+    // 10 generations in 20 s, the last 4 of them in 12 s: 3 s a generation from now on.
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, recent: { done: 6, busySeconds: 8 } }), null)).toBeCloseTo(30 * 3, 9);
+    // Less than a generation back, or no time spent since: the pace so far.
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, recent: { done: 9.5, busySeconds: 18 } }), null)).toBeCloseTo(60, 9);
+    expect(secondsLeft(progress({ done: 10, busySeconds: 20, recent: null }), null)).toBeCloseTo(60, 9);
+  });
+
   it('is nothing once the run is done', () => {
     expect(secondsLeft(progress({ done: 40, busySeconds: 80, watching: true }), null)).toBe(0);
   });
@@ -143,6 +152,30 @@ describe('secondsLeft', () => {
     expect(timeLeftText(65, false)).toBe('About 1 min 10 s left (estimated).');
     expect(timeLeftText(null, false)).toBe('Time left: measuring…');
     expect(tookText(93, 1)).toBe('Took 1 min 30 s, 1 worker.');
+  });
+});
+
+describe('RecentPace', () => {
+  it('keeps a point at each whole generation and looks back a quarter of the run, at least 3 generations', () => {
+    const r = new RecentPace();
+    r.reset(0);
+    expect(r.at(0.5)).toBeNull();
+    for (let g = 0.5; g <= 20; g += 0.5) r.note(g, g * 2);
+    // At 8 done: 3 back (a quarter is 2): the point noted at 5.
+    expect(r.at(8)).toEqual({ done: 5, busySeconds: 10 });
+    // At 20 done: 5 back.
+    expect(r.at(20)).toEqual({ done: 15, busySeconds: 30 });
+    expect(r.at(2)).toBeNull();
+  });
+
+  it('counts from where this page started a resumed run', () => {
+    const r = new RecentPace();
+    r.reset(10);
+    r.note(11, 2);
+    r.note(12, 4);
+    expect(r.at(12)).toBeNull();
+    r.note(13, 6);
+    expect(r.at(13)).toEqual({ done: 10, busySeconds: 0 });
   });
 });
 

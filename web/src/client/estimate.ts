@@ -97,6 +97,8 @@ export interface RunProgress {
   doneAtStart: number;
   /** Seconds spent evaluating since then (pauses and watching left out). */
   busySeconds: number;
+  /** An earlier point of this run (generations done, seconds evaluating), or null: the pace since then is the run's recent one. */
+  recent?: { done: number; busySeconds: number } | null;
   /** Seconds spent holding for watched champions, and how many holds. */
   watchSeconds: number;
   watched: number;
@@ -106,21 +108,55 @@ export interface RunProgress {
 }
 
 /**
- * Seconds left of a run: its own pace so far over what is left, plus the
- * holds still to come if it is watched (at their mean so far, at least the
+ * Seconds left of a run: its own pace so far over what is left (since `recent`
+ * when given: a run's later generations cost more, as its bodies grow), plus
+ * the holds still to come if it is watched (at their mean so far, at least the
  * minimum); `fallback` (seconds per generation, from the measured pace) while
  * nothing is done yet. Null when there is neither.
  */
 export function secondsLeft(p: RunProgress, fallbackPerGeneration: number | null): number | null {
   const left = Math.max(0, p.generations - p.done);
   const did = p.done - p.doneAtStart;
+  const r = p.recent;
   let evaluating: number;
-  if (did > 0 && p.busySeconds > 0) evaluating = (p.busySeconds / did) * left;
+  if (r && p.done - r.done >= 1 && p.busySeconds > r.busySeconds) evaluating = ((p.busySeconds - r.busySeconds) / (p.done - r.done)) * left;
+  else if (did > 0 && p.busySeconds > 0) evaluating = (p.busySeconds / did) * left;
   else if (fallbackPerGeneration !== null) evaluating = fallbackPerGeneration * left;
   else return null;
   const holdsLeft = p.watching ? Math.max(0, Math.ceil(left - 1e-9)) : 0;
   const perHold = p.watched > 0 ? Math.max(p.watchMinSeconds, p.watchSeconds / p.watched) : p.watchMinSeconds;
   return evaluating + holdsLeft * perHold;
+}
+
+/** Generations back that the recent pace looks: at least RECENT_MIN, and a quarter of what this run has done. */
+export const RECENT_MIN = 3;
+
+/**
+ * The points of a run to take its recent pace from: one at every whole
+ * generation done. `at(done)` is the latest at least max(RECENT_MIN, a
+ * quarter of the generations done since `start`) back, or null.
+ */
+export class RecentPace {
+  #points: { done: number; busySeconds: number }[] = [];
+  #start = 0;
+
+  reset(start: number): void {
+    this.#points = [{ done: start, busySeconds: 0 }];
+    this.#start = start;
+  }
+
+  /** The run stands at `done` after `busySeconds` of evaluating. */
+  note(done: number, busySeconds: number): void {
+    const last = this.#points.at(-1);
+    if (!last || Math.floor(done) > Math.floor(last.done)) this.#points.push({ done, busySeconds });
+  }
+
+  at(done: number): { done: number; busySeconds: number } | null {
+    const back = Math.max(RECENT_MIN, (done - this.#start) / 4);
+    let found: { done: number; busySeconds: number } | null = null;
+    for (const p of this.#points) if (p.done <= done - back) found = p;
+    return found;
+  }
 }
 
 /** The line during a run; `fromRun`: at the run's own pace so far (else the measured pace's estimate). */

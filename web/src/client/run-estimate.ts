@@ -13,6 +13,7 @@ import {
   formatDuration,
   paceOfRun,
   PaceStore,
+  RecentPace,
   RunClock,
   secondsLeft,
   timeLeftText,
@@ -110,6 +111,7 @@ export class RunEstimate {
   readonly #budget: HTMLButtonElement;
   readonly #store = new PaceStore(storage());
   readonly #clock = new RunClock();
+  readonly #recent = new RecentPace();
   /** Paces measured in this page, by kind. */
   readonly #measured = new Map<string, number>();
   /** The kind being measured now, or null. */
@@ -204,6 +206,7 @@ export class RunEstimate {
     const now = performance.now();
     if (state.phase === 'running' && was !== 'running') {
       this.#clock.reset();
+      this.#recent.reset(state.done);
       this.#doneAtStart = state.done;
       this.#startedAt = now;
       this.#took = null;
@@ -240,16 +243,17 @@ export class RunEstimate {
     if (s.phase === 'running') {
       const size = s.size ?? spec.size() ?? spec.lesson;
       const c = this.#clock.read(performance.now());
+      this.#recent.note(s.done, c.busySeconds);
       // No measuring during a run: it would slow the run, and the run's own pace is better.
       const pace = this.pace(false);
       const perGeneration = pace === null ? null : estimateSeconds(pace.secondsPerStep, { ...size, generations: 1 }, workers);
       const left = secondsLeft(
-        { generations: size.generations, done: s.done, doneAtStart: this.#doneAtStart, ...c, watching: spec.watching(), watchMinSeconds: WATCH_MIN_SECONDS },
+        { generations: size.generations, done: s.done, doneAtStart: this.#doneAtStart, ...c, recent: this.#recent.at(s.done), watching: spec.watching(), watchMinSeconds: WATCH_MIN_SECONDS },
         perGeneration,
       );
       const fromRun = s.done > this.#doneAtStart && c.busySeconds > 0;
       text = timeLeftText(left, fromRun);
-      title = `${fromRun ? 'At this run’s pace so far' : 'From the measured pace, until the run has a pace of its own'}${spec.watching() ? ', with the watch holds still to come' : ''}`;
+      title = `${fromRun ? 'At this run’s pace so far (over its last generations, once it has a few)' : 'From the measured pace, until the run has a pace of its own'}${spec.watching() ? ', with the watch holds still to come' : ''}`;
     } else {
       const size = spec.size();
       const pace = size === null ? null : this.pace();
