@@ -10,8 +10,8 @@ import { after, before, describe, it } from 'node:test';
 import { openAdvanced, openPage, waiter } from './harness.mjs';
 
 const DURATION = '(under 5 s|\\d+ s|\\d+ min( \\d+ s)?|\\d+ h( \\d+ min)?)';
-const ESTIMATE = new RegExp(`^About ${DURATION} here \\((timed|last run’s pace)\\)`);
-const LEFT = /^(About .* left( \(estimated\))?\.|Time left: measuring…)$/;
+const ESTIMATE = new RegExp(`^(About \\d.*|Under 5 s) here \\((timed|last run’s pace)\\)`);
+const LEFT = /^((About|Under) .* left( \(estimated\))?\.|Time left: measuring…)$/;
 
 describe('the run panels tell the time', () => {
   let page;
@@ -93,12 +93,12 @@ describe('the run panels tell the time', () => {
     await page.getByTestId('evolve-start').click();
     await waitFor('a time left while evolving', () => {
       const v = window.__evoswim.evolution();
-      return v.phase === 'running' && /^(About .* left|Time left: measuring…)/.test(document.querySelector('[data-testid="evolve-estimate"]').textContent);
+      return v.phase === 'running' && /^((About|Under) .* left|Time left: measuring…)/.test(document.querySelector('[data-testid="evolve-estimate"]').textContent);
     });
     assert.match(await text('evolve-estimate'), LEFT);
     assert.equal(await page.getByTestId('evolve-budget').isDisabled(), true, 'no size changes during a run');
     await waitFor('the run ends', () => window.__evoswim.evolution().phase === 'done', undefined, 180_000);
-    assert.match(await text('evolve-estimate'), /^Took .+, \d+ workers?\. Next: about .+ \(last run’s pace\)/);
+    assert.match(await text('evolve-estimate'), /^Took .+, \d+ workers?\. Next: (about|under) .+ \(last run’s pace\)/);
     // The pace is kept: a reload estimates at it.
     await page.reload({ waitUntil: 'load' });
     await waitFor('the estimate after a reload', matches, ['evolve-estimate', ESTIMATE.source]);
@@ -113,11 +113,11 @@ describe('the run panels tell the time', () => {
     await page.getByTestId('train-start').click();
     await waitFor('a time left while training', () => {
       const v = window.__evoswim.training();
-      return v.phase === 'running' && /^(About .* left|Time left: measuring…)/.test(document.querySelector('[data-testid="train-estimate"]').textContent);
+      return v.phase === 'running' && /^((About|Under) .* left|Time left: measuring…)/.test(document.querySelector('[data-testid="train-estimate"]').textContent);
     });
     await waitFor('the training ends', () => window.__evoswim.training().phase === 'done', undefined, 180_000);
     // The trained creature is the one to follow now: its pace is kept, or measured.
-    assert.match(await text('train-estimate'), /^Took .+, \d+ workers?\. Next: (about|Measuring)/);
+    assert.match(await text('train-estimate'), /^Took .+, \d+ workers?\. Next: (about|under|Measuring)/);
     assert.deepEqual(problems, []);
   });
 });

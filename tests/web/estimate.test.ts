@@ -151,6 +151,8 @@ describe('secondsLeft', () => {
     expect(timeLeftText(65, true)).toBe('About 1 min 10 s left.');
     expect(timeLeftText(65, false)).toBe('About 1 min 10 s left (estimated).');
     expect(timeLeftText(null, false)).toBe('Time left: measuring…');
+    expect(timeLeftText(3, true)).toBe('Under 5 s left.');
+    expect(estimateText({ secondsPerStep: 1e-9, source: 'run' }, LESSON, 1, 0)).toBe('Under 5 s here (last run’s pace).');
     expect(tookText(93, 1)).toBe('Took 1 min 30 s, 1 worker.');
   });
 });

@@ -56,7 +56,13 @@ export function formatDuration(seconds: number): string {
   return m === 0 ? `${h} h` : `${h} h ${m} min`;
 }
 
-/** "40 × 30 generations × 300 steps". */
+/** "About 40 s", or "Under 5 s" (not "About under 5 s"). */
+function about(seconds: number): string {
+  const d = formatDuration(seconds);
+  return d.startsWith('under') ? `U${d.slice(1)}` : `About ${d}`;
+}
+
+/** "population 40 × 30 generations × 300 steps". */
 export function sizeText(size: RunSize): string {
   return `population ${size.population} × ${size.generations} generation${size.generations === 1 ? '' : 's'} × ${size.steps} steps`;
 }
@@ -74,7 +80,7 @@ export function estimateText(pace: Pace | null, size: RunSize, workers: number, 
   if (pace === null) return 'Measuring this machine’s pace…';
   const t = estimateSeconds(pace.secondsPerStep, size, workers);
   const watch = watchSeconds > 0 ? `; watched: +${formatDuration(watchSeconds * size.generations)}` : '';
-  return `About ${formatDuration(t)} here (${pace.source === 'run' ? 'last run’s pace' : 'timed'})${watch}.`;
+  return `${about(t)} here (${pace.source === 'run' ? 'last run’s pace' : 'timed'})${watch}.`;
 }
 
 /** The same at length (the line's tooltip): the size, the pace and where it came from. */
@@ -162,7 +168,7 @@ export class RecentPace {
 /** The line during a run; `fromRun`: at the run's own pace so far (else the measured pace's estimate). */
 export function timeLeftText(seconds: number | null, fromRun: boolean): string {
   if (seconds === null) return 'Time left: measuring…';
-  return `About ${formatDuration(seconds)} left${fromRun ? '' : ' (estimated)'}.`;
+  return `${about(seconds)} left${fromRun ? '' : ' (estimated)'}.`;
 }
 
 /** The line after a run. */

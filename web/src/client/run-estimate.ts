@@ -265,7 +265,7 @@ export class RunEstimate {
           : failed && pace === null
             ? `The pace could not be measured (${this.#problem}).`
             : estimateText(pace, size, workers, watch);
-      text = this.#took !== null ? `${tookText(this.#took, workers)} Next: ${before.replace(/^About/, 'about')}` : before;
+      text = this.#took !== null ? `${tookText(this.#took, workers)} Next: ${before.replace(/^About/, 'about').replace(/^Under/, 'under')}` : before;
       title = size === null ? '' : estimateDetail(pace, size, workers, watch);
     }
     if (this.#line.textContent !== text) this.#line.textContent = text;
