@@ -122,6 +122,8 @@ export class RunEstimate {
   #probeId = 0;
   #state: RunState = { phase: 'idle', clock: 'off', done: 0, size: null };
   #doneAtStart = 0;
+  /** The kind of the run under way, as it was when it started (stage 2's creature changes at its end). */
+  #runKind = '';
   #startedAt = 0;
   #took: number | null = null;
   #ticker: ReturnType<typeof setInterval> | null = null;
@@ -208,6 +210,7 @@ export class RunEstimate {
       this.#clock.reset();
       this.#recent.reset(state.done);
       this.#doneAtStart = state.done;
+      this.#runKind = this.#spec.kind();
       this.#startedAt = now;
       this.#took = null;
       this.#ticker ??= setInterval(() => this.render(), 1000);
@@ -229,7 +232,7 @@ export class RunEstimate {
     const size = state.size;
     if (size !== null && did > 0 && busySeconds >= KEEP_AFTER_SECONDS) {
       const pace = paceOfRun(busySeconds, this.#spec.workers(), did, size.population, size.steps);
-      if (pace !== null) this.#store.put(this.#spec.kind(), pace);
+      if (pace !== null) this.#store.put(this.#runKind, pace);
     }
     this.#took = (now - this.#startedAt) / 1000;
   }
