@@ -169,7 +169,12 @@ pub struct Follower {
     sum_d: f64,
     max_d: f64,
     sum_vt: f64,
+    /// Arc length of the furthest point of the path reached (see `Path::advance`).
     reached: f32,
+    /// Arc length of the last target.
+    target_arc: f32,
+    /// The length of the centre of mass's track, step by step (m).
+    swum: f32,
     heading_failure: bool,
     steps: u32,
 }
@@ -254,6 +259,8 @@ impl Follower {
             max_d: 0.0,
             sum_vt: 0.0,
             reached: 0.0,
+            target_arc: 0.0,
+            swum: 0.0,
             heading_failure: false,
             steps: 0,
         }
@@ -271,6 +278,36 @@ impl Follower {
         &self.output
     }
 
+    /// The point of the path nearest `x` on the branch the creature is on: between
+    /// the reached arc and one body length beyond it. The target, `d_min` and `v_t`
+    /// are taken from it, never from the globally nearest point, which on a path
+    /// that crosses or passes near itself may lie on a stretch not yet swum (or
+    /// already swum).
+    pub fn branch(&self, x: Vec3) -> crate::tasks::path::Nearest {
+        self.path
+            .nearest_between(x, self.reached, self.reached + self.body_length)
+    }
+
+    /// Arc length of the furthest point of the path reached so far (m).
+    pub fn reached_arc(&self) -> f32 {
+        self.reached
+    }
+
+    /// Arc length of the last target point (m).
+    pub fn target_arc(&self) -> f32 {
+        self.target_arc
+    }
+
+    /// The length of the centre of mass's track so far, step by step (m): the
+    /// reached arc never exceeds it.
+    pub fn swum(&self) -> f32 {
+        self.swum
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// True once the far end of the path has been reached.
     pub fn at_end(&self) -> bool {
         self.reached as f64 >= self.path.length() as f64 - 1e-3
@@ -278,11 +315,13 @@ impl Follower {
 
     /// One step: target, brain, physics, equation 11. False if it blew up.
     pub fn step(&mut self) -> bool {
-        let s = &mut self.swimmer;
-        let c = s.com();
-        let v = s.com_velocity();
-        let (target, _) = self.path.target(c, v);
+        let c = self.swimmer.com();
+        let v = self.swimmer.com_velocity();
+        let near = self.branch(c);
+        let (target, target_arc) = self.path.target_from(c, v, near);
         self.target = target;
+        self.target_arc = target_arc;
+        let s = &mut self.swimmer;
         let frame = s.part_rotation(self.central).inverse();
         self.input[..3].copy_from_slice(&(frame * (target - c)).normalize_or_zero().to_array());
         self.input[3..6].copy_from_slice(&(frame * v).normalize_or_zero().to_array());
@@ -302,7 +341,11 @@ impl Follower {
         self.steps += 1;
         let dt = s.settings().dt;
         let (c1, v1) = (s.com(), s.com_velocity());
-        let near = self.path.nearest(c1);
+        self.swum += c1.distance(c);
+        self.reached = self
+            .path
+            .advance(self.reached, c1, self.body_length, c1.distance(c));
+        let near = self.branch(c1);
         let d_min = near.distance as f64;
         let v_t = v1.dot(self.path.direction(near.segment)) as f64;
         let a_t = ((v1 - v) / dt).dot((target - c).normalize_or_zero()) as f64;
@@ -311,9 +354,6 @@ impl Follower {
         self.sum_d += d_min;
         self.max_d = self.max_d.max(d_min);
         self.sum_vt += v_t;
-        self.reached =
-            self.path
-                .advance(self.reached, c1, self.body_length, 3.0 * self.body_length);
         if self.steps <= self.check_until && near.distance > self.heading_limit {
             self.heading_failure = true;
         }
@@ -473,6 +513,10 @@ pub fn report_json(
     v["straight_speed"] = serde_json::json!(place.straight_speed);
     v["steps_asked"] = serde_json::json!(settings.steps);
     v["heading_limit"] = serde_json::json!(settings.heading_limit);
+    let ph = develop(g);
+    if ph.cut_at_cap {
+        v["cut_at_parts"] = serde_json::json!(ph.parts.len());
+    }
     serde_json::to_string_pretty(&v).expect("serialises")
 }
 

@@ -149,37 +149,71 @@ impl Path {
         best
     }
 
-    /// Moves `reached` (an arc length) forward to the furthest point of the path
-    /// within `reach` of `x`, looking no further than `window` beyond it, so that a
-    /// creature near a later turn of a spiral has not reached it. Returns the new arc.
-    pub fn advance(&self, reached: f32, x: Vec3, reach: f32, window: f32) -> f32 {
-        let mut best = reached;
-        for i in 0..self.segments() {
+    /// The nearest point to `x` of the stretch of the path between arc lengths
+    /// `from` and `to` (clamped to the path; the first such point on a tie). This
+    /// is the "branch" of a path that crosses or passes near itself: a point on
+    /// another stretch, however near, is not seen.
+    pub fn nearest_between(&self, x: Vec3, from: f32, to: f32) -> Nearest {
+        let (from, to) = (from.clamp(0.0, self.length()), to.clamp(0.0, self.length()));
+        let to = to.max(from);
+        // The first segment that ends at or after `from`.
+        let first = self
+            .arc
+            .partition_point(|a| *a < from)
+            .clamp(1, self.points.len() - 1)
+            - 1;
+        let mut best = Nearest {
+            segment: first,
+            point: self.point_at(from),
+            distance: f32::INFINITY,
+            arc: from,
+        };
+        for i in first..self.segments() {
             let (a0, a1) = (self.arc[i], self.arc[i + 1]);
-            if a1 < reached {
-                continue;
-            }
-            if a0 > reached + window {
+            if a0 > to {
                 break;
             }
             let (a, b) = (self.points[i], self.points[i + 1]);
             let ab = b - a;
-            let len = ab.length();
-            // The furthest point of this segment within reach of x, if any: the chord
-            // of the sphere of radius `reach` around x.
-            let t0 = (x - a).dot(ab) / (len * len);
-            let foot = a + ab * t0;
-            let h2 = reach * reach - foot.distance_squared(x);
-            if h2 < 0.0 {
+            let len = a1 - a0;
+            if len <= 0.0 {
                 continue;
             }
-            let t = (t0 + h2.sqrt() / len).clamp(0.0, 1.0);
-            let arc = (a0 + t * len).min(reached + window);
-            if arc > best && self.point_at(arc).distance(x) <= reach * 1.0001 {
-                best = arc;
+            // This segment's share of [from, to], as fractions of it.
+            let lo = ((from - a0) / len).clamp(0.0, 1.0);
+            let hi = ((to - a0) / len).clamp(0.0, 1.0);
+            let t = ((x - a).dot(ab) / ab.length_squared()).clamp(lo, hi);
+            let p = a + ab * t;
+            let d = p.distance(x);
+            if d < best.distance {
+                best = Nearest {
+                    segment: i,
+                    point: p,
+                    distance: d,
+                    arc: (a0 + t * len).clamp(from, to),
+                };
             }
         }
         best
+    }
+
+    /// Moves `reached` (an arc length) forward along the path: to the point of the
+    /// path nearest `x` among those at most `step` ahead of `reached`, if that point
+    /// is within `reach` of `x`; else it stays. So the reached arc moves only along
+    /// the path, only through points the creature came within `reach` of, and by at
+    /// most `step` a call (the distance the creature swam in that step): a creature
+    /// near a later turn of a spiral, a crossing of a figure eight or the far side of
+    /// a zigzag has not swum the path between. Returns the new arc.
+    pub fn advance(&self, reached: f32, x: Vec3, reach: f32, step: f32) -> f32 {
+        if !(step > 0.0) {
+            return reached;
+        }
+        let near = self.nearest_between(x, reached, reached + step);
+        if near.distance <= reach && near.arc > reached {
+            near.arc
+        } else {
+            reached
+        }
     }
 
     /// The point at arc length `s` from the start (clamped to the path).
@@ -200,33 +234,56 @@ impl Path {
     }
 
     /// The target point of Figure 7 for a centre of mass at `com` moving with
-    /// `velocity`: take the segment nearest the centre of mass; the target is where the
-    /// path, followed forward from the nearest point, meets the plane normal to that
-    /// segment through the tip of the velocity vector drawn from the centre of mass
-    /// (`com + velocity * 1 s`). A faster creature looks further ahead. If the tip lies
-    /// behind the nearest point (at rest, or swimming backwards) the target is the
-    /// nearest point; if the path ends before the plane, its last point.
+    /// `velocity`, the nearest segment taken over the whole path (see
+    /// [`Path::target_from`]; a follower takes it on the branch it is on).
     pub fn target(&self, com: Vec3, velocity: Vec3) -> (Vec3, Nearest) {
         let near = self.nearest(com);
+        (self.target_from(com, velocity, near).0, near)
+    }
+
+    /// The target point of Figure 7 from `near`, the point of the path taken as
+    /// nearest the centre of mass at `com` moving with `velocity`, and its arc
+    /// length: the target is where the path, followed forward from `near`, meets
+    /// the plane normal to `near`'s segment through the tip of the velocity vector
+    /// drawn from the centre of mass (`com + velocity * 1 s`). A faster creature
+    /// looks further ahead. If the tip lies behind `near` (at rest, or swimming
+    /// backwards) the target is `near`'s point. The path is followed for at most
+    /// twice the plane's distance ahead of `near`: where it turns away before
+    /// meeting the plane (a corner sharper than the look-ahead; the paper does not
+    /// say), the target is the point that distance along the path, round the
+    /// corner, and never a far stretch that happens to cross the plane, nor the
+    /// path's end (on a loop, its start). Past the path's end: its last point.
+    pub fn target_from(&self, com: Vec3, velocity: Vec3, near: Nearest) -> (Vec3, f32) {
         let n = self.direction(near.segment);
         let tip = com + velocity;
         let side = |p: Vec3| (p - tip).dot(n);
-        let mut prev = near.point;
+        let (mut prev, mut prev_arc) = (near.point, near.arc);
         let mut prev_side = side(prev);
         if prev_side >= 0.0 {
-            return (near.point, near);
+            return (near.point, near.arc);
         }
+        let look = -prev_side;
+        let budget = near.arc + 2.0 * look;
         for j in (near.segment + 1)..self.points.len() {
+            if prev_arc > budget {
+                break;
+            }
             let p = self.points[j];
             let s = side(p);
             if s >= 0.0 {
                 let t = prev_side / (prev_side - s);
-                return (prev + (p - prev) * t, near);
+                let arc = prev_arc + (self.arc[j] - prev_arc) * t;
+                if arc <= budget {
+                    return (prev + (p - prev) * t, arc);
+                }
+                break;
             }
             prev = p;
+            prev_arc = self.arc[j];
             prev_side = s;
         }
-        (*self.points.last().unwrap(), near)
+        let arc = (near.arc + look).min(self.length());
+        (self.point_at(arc), arc)
     }
 }
 
@@ -255,10 +312,16 @@ mod tests {
         // An L: along x to (4,0,0), then along y.
         let p = path(&[[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [4.0, 10.0, 0.0]]);
         // At x = 3 moving at 3 m/s along x: the plane x = 6 is never reached by the
-        // second leg (x stays 4)... the tip is beyond the corner, so the path meets the
-        // plane nowhere after it: the target is the path's end.
+        // second leg (x stays 4): the tip is beyond the corner, so the target is the
+        // point 3 m along the path, round the corner (not the path's end).
         let (t, _) = p.target(Vec3::new(3.0, 0.0, 0.0), Vec3::new(3.0, 0.0, 0.0));
-        assert_eq!(t, Vec3::new(4.0, 10.0, 0.0));
+        assert!(t.distance(Vec3::new(4.0, 2.0, 0.0)) < 1e-5, "{t}");
+        // A loop: a square that ends at its start. Round its first corner the target
+        // is on the second side, not the loop's end (its start).
+        let sq = path(&[[0.0, 0.0, 0.0], [8.0, 0.0, 0.0], [8.0, 8.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 0.0]]);
+        let near = sq.nearest_between(Vec3::new(7.5, 0.2, 0.0), 7.0, 10.0);
+        let (t, arc) = sq.target_from(Vec3::new(7.5, 0.2, 0.0), Vec3::new(1.0, 0.0, 0.0), near);
+        assert!(t.distance(Vec3::new(8.0, 0.5, 0.0)) < 1e-5 && (arc - 8.5).abs() < 1e-5, "{t} {arc}");
         // Moving at 0.5 m/s the plane x = 3.5 cuts the first leg.
         let (t, _) = p.target(Vec3::new(3.0, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0));
         assert!(t.distance(Vec3::new(3.5, 0.0, 0.0)) < 1e-5);
@@ -293,14 +356,50 @@ mod tests {
         ]);
         let mut reached = 0.0;
         reached = p.advance(reached, Vec3::new(0.5, 0.9, 0.0), 1.0, 3.0);
-        assert!(reached < 3.5, "{reached}");
-        for k in 0..=20 {
-            reached = p.advance(reached, Vec3::new(k as f32 * 0.5, 0.2, 0.0), 1.0, 3.0);
+        assert!(reached <= 0.5 + 1e-6, "{reached}");
+        let mut prev = Vec3::new(0.5, 0.9, 0.0);
+        for k in 0..=22 {
+            let x = Vec3::new(k as f32 * 0.5, 0.2, 0.0);
+            reached = p.advance(reached, x, 1.0, x.distance(prev));
+            prev = x;
         }
-        assert!(reached > 10.5, "{reached}");
+        assert!((reached - 10.2).abs() < 0.3, "{reached}");
         // Far from the path nothing is reached.
         assert_eq!(p.advance(0.0, Vec3::new(5.0, 20.0, 0.0), 1.0, 3.0), 0.0);
         assert_eq!(p.point_at(10.5), Vec3::new(10.0, 0.5, 0.0));
+    }
+
+    #[test]
+    fn the_reached_arc_moves_no_further_than_the_step_and_only_to_points_approached() {
+        let p = path(&[[0.0, 0.0, 0.0], [20.0, 0.0, 0.0]]);
+        // Half a metre ahead, on the path: the arc moves by the step only.
+        assert!((p.advance(0.0, Vec3::new(0.5, 0.0, 0.0), 1.0, 0.1) - 0.1).abs() < 1e-6);
+        // Five metres ahead, beyond reach of every point within a step: nothing.
+        assert_eq!(p.advance(0.0, Vec3::new(5.0, 0.0, 0.0), 1.0, 0.1), 0.0);
+        // Standing still moves nothing, however near the path.
+        assert_eq!(p.advance(2.0, Vec3::new(2.5, 0.0, 0.0), 1.0, 0.0), 2.0);
+        // Beside the path: the foot, not the furthest point within reach.
+        assert!((p.advance(0.0, Vec3::new(0.3, 0.5, 0.0), 1.0, 1.0) - 0.3).abs() < 1e-6);
+        // Behind the reached arc: it stays.
+        assert_eq!(p.advance(4.0, Vec3::new(1.0, 0.0, 0.0), 1.0, 1.0), 4.0);
+    }
+
+    #[test]
+    fn the_branch_is_the_stretch_between_two_arcs() {
+        // Out along x and back along the same line.
+        let p = path(&[[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, 0.0, 0.0]]);
+        let x = Vec3::new(3.0, 0.5, 0.0);
+        assert!((p.nearest_between(x, 0.0, 5.0).arc - 3.0).abs() < 1e-5);
+        assert!((p.nearest_between(x, 12.0, 20.0).arc - 17.0).abs() < 1e-5);
+        // Outside the stretch: its nearer end.
+        let n = p.nearest_between(x, 5.0, 6.0);
+        assert!((n.arc - 5.0).abs() < 1e-5 && n.point.distance(Vec3::new(5.0, 0.0, 0.0)) < 1e-5);
+        assert_eq!(p.nearest_between(x, 25.0, 30.0).arc, 20.0);
+        // The target looks ahead along the branch it is given: on the way back it
+        // runs towards the start.
+        let back = p.nearest_between(x, 12.0, 20.0);
+        let (t, arc) = p.target_from(x, Vec3::new(-1.0, 0.0, 0.0), back);
+        assert!(t.distance(Vec3::new(2.0, 0.0, 0.0)) < 1e-5 && (arc - 18.0).abs() < 1e-5, "{t} {arc}");
     }
 
     #[test]
