@@ -446,11 +446,26 @@ fn engine() -> impl TypedValueParser<Value = EngineKind> {
 pub fn settings_file<T: serde::de::DeserializeOwned>(path: &str) -> Result<(T, Vec<String>), Fail> {
     let text = crate::files::read_text_file(std::path::Path::new(path))
         .map_err(|e| format!("{path}: {e}"))?;
-    let settings: T = sim_core::error::parse_json(&text).map_err(|e| format!("{path}: {e}"))?;
-    let given = match serde_json::from_str::<serde_json::Value>(&text) {
-        Ok(serde_json::Value::Object(m)) => m.keys().cloned().collect(),
-        _ => Vec::new(),
+    // Settings are named fields: an array (which serde would read by position) or
+    // any other JSON value is refused before it is read as settings.
+    let value: serde_json::Value =
+        sim_core::error::parse_json(&text).map_err(|e| format!("{path}: {e}"))?;
+    let given = match &value {
+        serde_json::Value::Object(m) => m.keys().cloned().collect(),
+        other => {
+            let kind = match other {
+                serde_json::Value::Array(_) => "an array",
+                serde_json::Value::String(_) => "a string",
+                serde_json::Value::Number(_) => "a number",
+                serde_json::Value::Bool(_) => "a boolean",
+                _ => "null",
+            };
+            return Err(format!(
+                "{path}: must be a JSON object of settings fields, not {kind}"
+            ));
+        }
     };
+    let settings: T = sim_core::error::parse_json(&text).map_err(|e| format!("{path}: {e}"))?;
     Ok((settings, given))
 }
 

@@ -79,7 +79,16 @@ fn run(command: Command, quiet: bool) -> Result<String, Failure> {
 fn load_genome(path: &str) -> Result<Genotype, Failure> {
     let text =
         read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
-    Genotype::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
+    let g = Genotype::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
+    let ph = sim_core::creature::development::develop(&g);
+    if ph.cut_at_cap {
+        eprintln!(
+            "warning: {path}: the genome grows more than {} body parts; the body is cut at {} (\"cut_at_parts\" in the output)",
+            sim_core::creature::table1::MAX_PARTS,
+            ph.parts.len()
+        );
+    }
+    Ok(g)
 }
 
 /// Reads and validates a path file.
@@ -87,6 +96,31 @@ fn load_path(path: &str) -> Result<sim_core::tasks::path::Path, Failure> {
     let text =
         read_text_file(Path::new(path)).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
     sim_core::tasks::path::Path::from_json(&text).map_err(|e| Failure::Input(format!("{path}: {e}")))
+}
+
+/// `--out FILE` checked before any work (contract: bad input exits 2): a file that
+/// exists must open for writing (it is not changed), and a new one must be
+/// creatable where it is named (it is made and removed again).
+fn check_out(path: &str) -> Result<(), Failure> {
+    let p = Path::new(path);
+    let refuse = |why: String| Failure::Input(format!("--out {path}: cannot write there: {why}"));
+    if p.is_dir() {
+        return Err(refuse("it is a directory".into()));
+    }
+    if p.exists() {
+        return std::fs::OpenOptions::new()
+            .append(true)
+            .open(p)
+            .map(drop)
+            .map_err(|e| refuse(e.to_string()));
+    }
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(p)
+        .map_err(|e| refuse(e.to_string()))?;
+    let _ = std::fs::remove_file(p);
+    Ok(())
 }
 
 fn write_file(path: &str, text: &str) -> Result<(), Failure> {
@@ -99,6 +133,7 @@ fn to_json(v: serde_json::Value) -> String {
 
 fn cmd_random(a: args::RandomArgs) -> Result<String, Failure> {
     let (seed, out) = (a.seed, a.out.as_str());
+    check_out(out)?;
     let mut g = random_genotype(seed);
     g.provenance = Some(serde_json::json!({
         "made_by": format!("evoswim random --seed {seed}"),
@@ -310,6 +345,7 @@ fn cmd_evolve(a: args::EvolveArgs, quiet: bool) -> Result<String, Failure> {
         s.interim_cull &= !a.no_cull;
     })?;
     let out = r.out.as_str();
+    check_out(out)?;
     let mut run = Stage1::new(settings.clone()).map_err(|e| Failure::Input(e.to_string()))?;
     let mut bar = progress::Progress::new(settings.generations, quiet);
     let start = std::time::Instant::now();
@@ -464,6 +500,7 @@ fn cmd_train(a: args::TrainArgs, quiet: bool) -> Result<String, Failure> {
     let out = r.out.as_str();
     let creature = load_genome(creature_file)?;
     let path = load_path(path_file)?;
+    check_out(out)?;
     let start = std::time::Instant::now();
     // More training paths, comma-separated: each brain is scored on all of them.
     let extra: Vec<sim_core::tasks::path::Path> = match &a.also_paths {
@@ -563,6 +600,9 @@ fn cmd_mjcf(a: args::MjcfArgs) -> Result<String, Failure> {
     let path = a.creature.as_str();
     let dt = a.dt;
     let genotype = load_genome(path)?;
+    if let Some(out) = &a.out {
+        check_out(out)?;
+    }
     let ph = sim_core::creature::development::develop(&genotype);
     // MuJoCo's timestep: the physics step. Adaptive steps vary; their typical size
     // is the reference's (`--substeps 50`) unless a count is given.

@@ -196,8 +196,10 @@ proptest! {
     fn every_valid_genotype_develops_into_a_valid_body(g in genotype_strategy()) {
         // Development must survive the JSON boundary too.
         if let Ok(text) = serde_json::to_string(&g) {
+            // A file is read when its graph is valid and its body is solid at rest.
             let parsed = Genotype::from_json(&text);
-            prop_assert_eq!(parsed.is_ok(), g.validate().is_ok());
+            let solid = g.validate().is_ok() && develop(&g).check_solid().is_ok();
+            prop_assert_eq!(parsed.is_ok(), solid);
         }
         if g.validate().is_err() {
             // Refused cleanly; the JSON path of the refusal is reported.
@@ -271,4 +273,65 @@ fn the_property_strategy_mostly_makes_valid_genotypes() {
         })
         .count();
     assert!(valid > 300 && valid < 1000, "{valid} of 1000 valid");
+}
+
+/// Ten parts in a chain, each folded back onto its parent (theta = phi = delta =
+/// pi): every part develops in one place.
+fn folded_chain(length: f32, radius: f32) -> Genotype {
+    let pi = std::f32::consts::PI;
+    let mut g = common::genotype(
+        vec![common::node(length, radius, 10, 1, &[0.5, -0.5])],
+        vec![common::edge(0, 0, 1.0, pi, pi, pi)],
+    );
+    g.cycle_duration = 0.8;
+    g
+}
+
+#[test]
+fn a_body_whose_parts_sit_inside_each_other_is_refused_in_one_line() {
+    for (length, radius) in [(1.0, 0.4), (0.2, 0.1)] {
+        let g = folded_chain(length, radius);
+        assert!(g.validate().is_ok(), "the genes are within Table 1");
+        let e = develop(&g).check_solid().unwrap_err().to_string();
+        let text = serde_json::to_string(&g).unwrap();
+        assert_eq!(Genotype::from_json(&text).unwrap_err().to_string(), e);
+        assert!(!e.contains('\n'), "{e}");
+        assert!(e.contains("body parts 0 and 5") && e.contains("overlap by"), "{e}");
+        eprintln!("{e}");
+    }
+    // Every shipped creature and every version 1 fixture is solid.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for dir in ["public/creatures", "tests/fixtures/genomes/v1"] {
+        for f in std::fs::read_dir(root.join(dir)).unwrap() {
+            let p = f.unwrap().path();
+            if p.extension().is_some_and(|e| e == "json") {
+                let g = Genotype::from_json(&std::fs::read_to_string(&p).unwrap());
+                assert!(g.is_ok(), "{}: {:?}", p.display(), g.err());
+            }
+        }
+    }
+}
+
+#[test]
+fn a_body_cut_at_ten_parts_says_so() {
+    // A root with four self-edges, recursion limit 10: far more than ten parts asked.
+    let mut g = common::genotype(
+        vec![common::node(0.3, 0.1, 10, 1, &[0.5, -0.5])],
+        (0..4)
+            .map(|k| common::edge(0, 0, 1.0, k as f32 * 0.9, 1.2, 0.0))
+            .collect(),
+    );
+    g.cycle_duration = 0.8;
+    assert!(g.validate().is_ok());
+    let ph = develop(&g);
+    assert_eq!(ph.parts.len(), MAX_PARTS);
+    assert!(ph.cut_at_cap);
+    let r = sim_core::tasks::swim::swim(&g, &sim_core::tasks::swim::SwimSettings::new(5, 0.05).unwrap());
+    assert_eq!(r.cut_at_parts, Some(MAX_PARTS));
+    assert!(r.to_json().contains("\"cut_at_parts\": 10"));
+    // A body that grows all it asks for says nothing.
+    let small = common::chain(4, 1, &[0.5, -0.5]);
+    assert!(!develop(&small).cut_at_cap);
+    let r = sim_core::tasks::swim::swim(&small, &sim_core::tasks::swim::SwimSettings::new(5, 0.05).unwrap());
+    assert!(!r.to_json().contains("cut_at_parts"));
 }

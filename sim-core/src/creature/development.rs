@@ -29,6 +29,9 @@ pub struct Phenotype {
     pub body_length: f32,
     /// D of equation 1.
     pub cycle_duration: f32,
+    /// True when growth stopped at `MAX_PARTS` with parts still to grow: the genome
+    /// asks for a larger body than is built.
+    pub cut_at_cap: bool,
 }
 
 /// One capsule of the developed body. Its frame has the origin at the capsule's
@@ -91,6 +94,50 @@ impl Phenotype {
     pub fn overlap(&self) -> f32 {
         let parents: Vec<Option<usize>> = self.parts.iter().map(|p| p.parent).collect();
         crate::physics::contact::deepest(&parents, &self.capsules())
+    }
+
+    /// The deepest overlap in the first pose of two parts that push each other
+    /// apart (the pairs of `crate::physics::contact::pairs`: not parent and child,
+    /// and not near kin that share a joint region), as `(a, b, depth)`; none if
+    /// no such pair overlaps.
+    pub fn rest_overlap(&self) -> Option<(usize, usize, f32)> {
+        let parents: Vec<Option<usize>> = self.parts.iter().map(|p| p.parent).collect();
+        let masses: Vec<f32> = self.parts.iter().map(|p| p.mass).collect();
+        let capsules = self.capsules();
+        let mut worst: Option<(usize, usize, f32)> = None;
+        for pair in crate::physics::contact::pairs(&parents, &masses, &capsules) {
+            if let Some((d, _, _)) = crate::physics::contact::overlap(&capsules[pair.a], &capsules[pair.b]) {
+                if worst.is_none_or(|w| d > w.2) {
+                    worst = Some((pair.a, pair.b, d));
+                }
+            }
+        }
+        worst
+    }
+
+    /// Refuses, in one line naming the two parts and the overlap, a body whose
+    /// parts overlap at rest deeper than their contact can push apart: two parts
+    /// that push each other apart (see [`Phenotype::rest_overlap`]) whose axes lie
+    /// closer than the thicker one's radius, so that one sits inside the other and
+    /// the push has no side to push to, or is fought by the joints between them.
+    /// Shallower overlaps load and are pushed apart in the first steps.
+    pub fn check_solid(&self) -> Result<(), crate::error::InputError> {
+        let Some((a, b, depth)) = self.rest_overlap() else {
+            return Ok(());
+        };
+        let (ra, rb) = (self.parts[a].radius, self.parts[b].radius);
+        if depth > ra.min(rb) {
+            return Err(crate::error::InputError::new(
+                "nodes",
+                format!(
+                    "body parts {a} and {b} (nodes {} and {}) overlap by {depth:.2} m at rest, more than the contact can push apart (at most {:.2} m, the thinner part's radius)",
+                    self.parts[a].node,
+                    self.parts[b].node,
+                    ra.min(rb)
+                ),
+            ));
+        }
+        Ok(())
     }
 
     pub fn dofs(&self) -> usize {
@@ -187,8 +234,10 @@ pub fn develop_with(g: &Genotype, muscle: &Muscle) -> Phenotype {
     };
     enqueue_children(&mut queue, 0, g.root, &counts_of[0], (1.0, 1.0));
 
+    let mut cut_at_cap = false;
     while let Some(p) = queue.pop_front() {
         if parts.len() >= MAX_PARTS {
+            cut_at_cap = true;
             break;
         }
         let node = &g.nodes[p.node];
@@ -278,6 +327,7 @@ pub fn develop_with(g: &Genotype, muscle: &Muscle) -> Phenotype {
         central,
         body_length: 0.0,
         cycle_duration: g.cycle_duration,
+        cut_at_cap,
     };
     ph.body_length = longest_extent(&ph);
     set_motor_gains(&mut ph, muscle);

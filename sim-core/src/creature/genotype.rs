@@ -95,6 +95,11 @@ impl Genotype {
         check_header(&value, GENOME_FORMAT, GENOME_VERSION)?;
         let g: Genotype = parse_json(text)?;
         g.validate()?;
+        // A body whose parts sit inside one another at rest cannot be pushed
+        // apart: a file of one is refused in one line naming the two parts and
+        // the overlap (`Phenotype::check_solid`). Bred and random bodies are
+        // never born overlapping, so they always load.
+        crate::creature::development::develop(&g).check_solid()?;
         Ok(g)
     }
 

@@ -85,6 +85,10 @@ pub struct SwimReport {
     pub solver_iterations: usize,
     pub central_body: usize,
     pub final_com: [f32; 3],
+    /// Present (10) when the genome grows more parts than the body may have and the
+    /// body was cut at that many (`crate::creature::development`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cut_at_parts: Option<usize>,
 }
 
 impl SwimReport {
@@ -143,6 +147,7 @@ pub fn report(s: &Swimmer) -> SwimReport {
         solver_iterations: s.settings().solver_iterations,
         central_body: ph.central,
         final_com: com.to_array(),
+        cut_at_parts: ph.cut_at_cap.then_some(ph.parts.len()),
     }
 }
 
