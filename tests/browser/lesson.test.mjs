@@ -231,8 +231,8 @@ describe('a lesson at 1366x768 under a sub-path, offline included', () => {
       const g = JSON.parse(window.__evoswim.genome() ?? '{}').provenance?.generation;
       return s.kind === 'champion' && s.generation === 0 && g === 0 && window.__evoswim.steps() > 3;
     });
-    assert.equal(await page.getByTestId('evolve-replay-value').textContent(), '0');
-    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', /champion after generation 0/);
+    assert.equal(await page.getByTestId('evolve-replay-value').textContent(), '1');
+    assert.match((await page.getByTestId('creature-note').textContent()) ?? '', /champion after generation 1\b/);
     await page.keyboard.press('End');
     await waitFor('the last champion swims', (c) => window.__evoswim.showing().generation === 4 && window.__evoswim.genome() === c, final);
     assert.deepEqual(await page.evaluate(() => window.__violations), []);

@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { ADD_STEP, MAX_COORD, MAX_POINTS, PRESETS, PathModel, parsePath } from '../../web/src/client/path-model';
+import { ADD_STEP, MAX_COORD, MAX_POINTS, PRESETS, PathModel, SNAP, parsePath, readCoordinate } from '../../web/src/client/path-model';
 
 const root = new URL('../../', import.meta.url);
 
@@ -115,5 +115,47 @@ describe('the path editor model', () => {
     expect(core).toContain('pub const MAX_COORDINATE: f32 = 10_000.0;');
     const far = parsePath(`{"format":"evoswim-path","version":1,"points":[[0,0,0],[${MAX_COORD},${-MAX_COORD},1]]}`);
     expect(new PathModel(far.points).points[1]).toEqual([MAX_COORD, -MAX_COORD, 1]);
+  });
+});
+
+describe('typed coordinates show the value in use', () => {
+  it('keeps the old value for what is not a number, and says so', () => {
+    expect(readCoordinate('', 3.5, 'x')).toEqual({ value: 3.5, note: 'x: not a number; kept 3.5.' });
+    expect(readCoordinate('abc', -1, 'y')).toEqual({ value: -1, note: 'y: not a number; kept -1.' });
+  });
+  it('sets the bound for a value beyond it, and says so', () => {
+    expect(readCoordinate('1e9', 0, 'x')).toEqual({ value: MAX_COORD, note: `x: 1e9 is beyond ±${MAX_COORD} m, the bound of a path; set to ${MAX_COORD}.` });
+    expect(readCoordinate('1e400', 0, 'z').value).toBe(MAX_COORD);
+    expect(readCoordinate('-1e400', 0, 'z').value).toBe(-MAX_COORD);
+    expect(readCoordinate('-1e400', 0, 'z').note).toContain('set to -10000');
+  });
+  it('uses a number within the bound as it is, without a word', () => {
+    expect(readCoordinate(' 2.25 ', 0, 'x')).toEqual({ value: 2.25, note: null });
+  });
+});
+
+describe('closing a loop', () => {
+  it('adds a last point on the first, or snaps a near one onto it', () => {
+    const far = new PathModel([[0, 0, 0], [4, 0, 0], [4, 4, 0]]);
+    expect(far.closed).toBe(false);
+    expect(far.close()).toBe(true);
+    expect(far.points).toEqual([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 0, 0]]);
+    expect(far.closed).toBe(true);
+    expect(far.selected).toBe(3);
+    expect(far.close()).toBe(false);
+    const near = new PathModel([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0.3, 0.2, 0]]);
+    expect(near.close()).toBe(true);
+    expect(near.points).toEqual([[0, 0, 0], [4, 0, 0], [4, 4, 0], [0, 0, 0]]);
+  });
+  it('snaps a last point moved within SNAP of the first, and only then', () => {
+    const m = new PathModel([[0, 0, 0], [4, 0, 0], [4, 4, 0], [2, 2, 0]]);
+    expect(m.snapEnd()).toBe(false);
+    m.move(3, [SNAP * 0.9, 0, 0]);
+    expect(m.snapEnd()).toBe(true);
+    expect(m.points[3]).toEqual([0, 0, 0]);
+    // Two points cannot make a loop (it would go there and back).
+    const two = new PathModel([[0, 0, 0], [0.1, 0, 0]]);
+    expect(two.snapEnd()).toBe(false);
+    expect(two.close()).toBe(false);
   });
 });

@@ -273,7 +273,7 @@ export class EvolvePanel {
     this.#record.load(run.champions, run.generation);
     this.#ui.savedNote.textContent = run.done
       ? `A finished run of ${run.generations} generations (seed ${run.settings.seed}), saved in this browser.`
-      : `A run saved in this browser at generation ${run.generation} of ${run.generations} (seed ${run.settings.seed}, population ${run.settings.population}).`;
+      : `A run saved in this browser after generation ${run.generation} of ${run.generations} (seed ${run.settings.seed}, population ${run.settings.population}).`;
     this.#ui.resume.hidden = run.done;
     this.#ui.saved.hidden = false;
     if (run.champion !== null) this.#host.show.swimSaved(run.champion, this.#championNote(run.champion, run.best, run.done ? 'finished run' : 'saved run'), { kind: 'checked' });
@@ -324,10 +324,10 @@ export class EvolvePanel {
     this.#replayed = null;
     this.#parts.pacer.reset();
     this.#championShown = null;
-    this.#host.show.runStarted('evolve', run.champion, run.champion ? this.#championNote(run.champion, run.best, 'resuming') : `Resuming at generation ${run.generation}…`);
+    this.#host.show.runStarted('evolve', run.champion, run.champion ? this.#championNote(run.champion, run.best, 'resuming') : `Resuming after generation ${run.generation}…`);
     this.#championShown = run.champion;
     this.#render();
-    this.#ui.status.textContent = `Resuming at generation ${run.generation}…`;
+    this.#ui.status.textContent = `Resuming after generation ${run.generation}…`;
     this.#send({ type: 'evolve-resume', state: run.state, workers: this.#workers, watch: this.#parts.watch.checked });
   }
 
@@ -453,7 +453,7 @@ export class EvolvePanel {
 
   #championNote(genome: string, best: number | null, what: string): string {
     const g = bornIn(genome);
-    return `Best so far (${what}): from generation ${g ?? '?'}, fitness ${fmt(best, 3)}.`;
+    return `Best so far (${what}): from generation ${g === null || g === undefined ? '?' : g + 1}, fitness ${fmt(best, 3)}.`;
   }
 
   /** The champion after generation `generation` (0-based; -1: none ended yet) arrived with a snapshot. */
@@ -461,7 +461,7 @@ export class EvolvePanel {
     const show = this.#host.show;
     const watching = this.#parts.watch.checked && phase === 'running' && generation >= 0;
     if (genome === null) return;
-    const what = phase === 'done' ? 'finished run' : phase === 'paused' ? 'paused' : `generation ${generation}`;
+    const what = phase === 'done' ? 'finished run' : phase === 'paused' ? 'paused' : `generation ${generation + 1}`;
     const note = this.#championNote(genome, best, what);
     if (watching) {
       if (show.showsRun('evolve')) {
@@ -514,8 +514,8 @@ export class EvolvePanel {
     const e = this.#record.at(g);
     if (!e) return;
     this.#replayed = g;
-    const from = e.from === g ? '' : ` (champion since generation ${e.from})`;
-    this.#host.show.champion(e.genome, `The champion after generation ${g}${from}, replayed.`, g);
+    const from = e.from === g ? '' : ` (champion since generation ${e.from + 1})`;
+    this.#host.show.champion(e.genome, `The champion after generation ${g + 1}${from}, replayed.`, g);
     this.#render();
   }
 
@@ -551,8 +551,8 @@ export class EvolvePanel {
       ui.replay.max = String(n - 1);
       const value = this.#replayed ?? n - 1;
       if (ui.replay.value !== String(value)) ui.replay.value = String(value);
-      ui.replayValue.textContent = String(value);
-      ui.replay.setAttribute('aria-valuetext', `generation ${value} of ${n - 1}`);
+      ui.replayValue.textContent = String(value + 1);
+      ui.replay.setAttribute('aria-valuetext', `generation ${value + 1} of ${n}`);
     }
     const status = this.#statusText();
     if (ui.status.textContent !== status) ui.status.textContent = status;
@@ -560,7 +560,7 @@ export class EvolvePanel {
 
   #statusText(): string {
     const v = this.#view;
-    const saved = v.saved ? ` Saved at generation ${v.saved.generation}.` : '';
+    const saved = v.saved ? ` Saved after generation ${v.saved.generation}.` : '';
     const notSaved = v.phase === 'idle' ? '' : this.#saver.note();
     const elsewhere = this.#host.show.showsRun('evolve') ? '' : ' The scene shows another creature.';
     switch (v.phase) {
@@ -569,12 +569,12 @@ export class EvolvePanel {
         return `Press Evolve to run ${v.generations} generations in ${v.workers} worker${v.workers === 1 ? '' : 's'}.${this.#host.ownership.state === 'elsewhere' ? ' Another evoswim tab keeps the saved runs: runs here are not saved.' : ''}`;
       case 'running':
         if (this.#pauseAsked) return 'Pausing: waiting for the evaluations in flight…';
-        if (this.#parts.pacer.waiting !== null) return `Watching generation ${this.#parts.pacer.waiting}'s champion before generation ${v.generation} is evaluated (${v.generation} of ${v.generations} done).${saved}${notSaved}`;
-        return `Evaluating generation ${v.generation} (${v.generation} of ${v.generations} done).${saved}${notSaved}${elsewhere}`;
+        if (this.#parts.pacer.waiting !== null) return `Watching generation ${this.#parts.pacer.waiting + 1}'s champion before generation ${v.generation + 1} is evaluated (${v.generation} of ${v.generations} done).${saved}${notSaved}`;
+        return `Evaluating generation ${Math.min(v.generation + 1, v.generations)} of ${v.generations} (${v.generation} done).${saved}${notSaved}${elsewhere}`;
       case 'pausing':
         return 'Pausing: waiting for the evaluations in flight…';
       case 'paused':
-        return `Paused at generation ${v.generation} of ${v.generations}.${saved}${notSaved}`;
+        return `Paused after generation ${v.generation} of ${v.generations}.${saved}${notSaved}`;
       case 'done':
         return `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}.${saved}${notSaved}${this.#record.generations > 0 ? ' Move the slider to replay any generation’s champion.' : ''}`;
       default:

@@ -55,6 +55,17 @@ export class FollowPanel {
     }
   }
 
+  /**
+   * The scene shows a creature a person chose (a gallery item's `file`, or null
+   * for an imported or linked one): step 2's select follows it, so "Swim the path"
+   * and Train use the creature shown, not the select's own earlier choice.
+   */
+  matchShown(file: string | null): void {
+    const select = this.#ui.creature;
+    const option = file === null ? null : [...select.options].find((o) => o.value === file);
+    select.value = option ? option.value : 'shown';
+  }
+
   /** A training ended with `genome`: it is offered first, and chosen. */
   offerTrained(genome: string): void {
     this.#trained = genome;

@@ -23,7 +23,8 @@ export interface ShowHost {
   /** A checked genome (from a file or a link), swimming straight. */
   showGenome(genome: string, note: string): void;
   /** `genome` following the editor's path (the caller puts the path there first). */
-  follow(genome: string, note: string): void;
+  /** `file`: the gallery item's file, when the gallery chose it. */
+  follow(genome: string, note: string, file?: string): void;
   /** No shipped creature could be shown: the page's own fallback. */
   fallback(reason: string): void;
 }
@@ -155,7 +156,7 @@ export class GalleryPanel {
         this.#host.showError('');
         clearShareHash();
       }
-      this.#host.follow(e.genome, `${item.name}, following ${item.path}: ${item.about} Made by: ${origin.madeBy}`);
+      this.#host.follow(e.genome, `${item.name}, following ${item.path}: ${item.about} Made by: ${origin.madeBy}`, initial ? undefined : item.file);
     } else {
       if (!initial) {
         this.#host.showError('');

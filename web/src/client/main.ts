@@ -185,9 +185,19 @@ async function showReference(): Promise<void> {
 const genomes = new GenomePanel(
   {
     showError: (message) => (message ? errors.show('creature', message) : errors.clear('creature')),
-    showShipped: (genome, file, note, initial) => (initial ? show.swimFirst(genome, note, { kind: 'shipped', file }) : show.swim(genome, note, { kind: 'shipped', file })),
-    showGenome: (genome, note) => show.swim(genome, note, { kind: 'checked' }),
-    follow: (genome, note) => void show.follow(genome, note),
+    showShipped: (genome, file, note, initial) => {
+      // A creature chosen in the gallery is the one step 2 swims and trains.
+      if (!initial) follow.matchShown(file);
+      return initial ? show.swimFirst(genome, note, { kind: 'shipped', file }) : show.swim(genome, note, { kind: 'shipped', file });
+    },
+    showGenome: (genome, note) => {
+      follow.matchShown(null);
+      return show.swim(genome, note, { kind: 'checked' });
+    },
+    follow: (genome, note, file) => {
+      follow.matchShown(file ?? null);
+      void show.follow(genome, note);
+    },
     fallback: () => void showReference(),
     mode: () => show.mode,
     pathJson: () => editor.pathJson(),

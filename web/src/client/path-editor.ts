@@ -6,7 +6,7 @@
 // by what the pointer moved on screen. The model (points, selection, validity)
 // is path-model.ts.
 import { errorText, type Vec3 } from '../shared/protocol';
-import { PRESETS, PathModel, type Preset } from './path-model';
+import { PRESETS, PathModel, readCoordinate, type Preset } from './path-model';
 import { Roving } from './roving';
 import type { SwimScene } from './scene';
 import { element } from './dom';
@@ -43,6 +43,8 @@ export class PathEditor {
     list: element<HTMLOListElement>('path-points'),
     add: element<HTMLButtonElement>('path-add'),
     remove: element<HTMLButtonElement>('path-delete'),
+    close: element<HTMLButtonElement>('path-close'),
+    note: element<HTMLParagraphElement>('point-note'),
     fit: element<HTMLButtonElement>('path-fit'),
     problem: element<HTMLParagraphElement>('path-problem'),
     edit: element<HTMLFieldSetElement>('point-edit'),
@@ -75,6 +77,12 @@ export class PathEditor {
       this.#focusSelected();
     });
     ui.remove.addEventListener('click', () => this.#delete());
+    ui.close.addEventListener('click', () => {
+      if (!this.model.close()) return;
+      this.#ui.note.textContent = 'The loop is closed: the last point is on the first.';
+      this.#edited();
+      this.#focusSelected();
+    });
     ui.fit.addEventListener('click', () => {
       this.#host.editing();
       scene.fitPath(this.model.points);
@@ -84,15 +92,18 @@ export class PathEditor {
     ui.inputs.forEach((input, k) => {
       input.addEventListener('change', () => {
         const i = this.model.selected;
-        const v = Number(input.value);
         const q = this.model.points[i];
-        if (!q || input.value.trim() === '' || !Number.isFinite(v)) {
+        if (!q) {
           this.#fillInputs();
           return;
         }
-        q[k] = v;
+        // The field shows the value in use, and says why when it is not what was typed.
+        const { value, note } = readCoordinate(input.value, q[k] ?? 0, AXES[k] ?? 'x');
+        q[k] = value;
         this.model.move(i, q);
         this.#pointMoved(i, true);
+        input.value = String(Math.round((this.model.points[i]?.[k] ?? value) * 1000) / 1000);
+        if (note) this.#ui.note.textContent = note;
       });
     });
     ui.list.addEventListener('keydown', (event) => {
@@ -184,6 +195,10 @@ export class PathEditor {
   /** Point `i` moved (typed, raised, dragged): its row, the fields and the scene follow. */
   #pointMoved(i: number, final: boolean): void {
     this.#ui.preset.value = '';
+    this.#ui.note.textContent = '';
+    if (final && i === this.model.length - 1 && this.model.snapEnd()) {
+      this.#ui.note.textContent = 'The last point snapped onto the first: the loop is closed.';
+    }
     const row = this.#ui.list.children[i];
     const p = this.model.points[i];
     const label = row?.querySelector('.point-at');
@@ -236,6 +251,7 @@ export class PathEditor {
     if (m.selected >= 0) this.#roving.setCurrent(m.selected);
     this.#roving.refresh();
     this.#ui.remove.disabled = m.selected < 0;
+    this.#ui.close.disabled = m.length < 3 || m.closed;
     this.#fillInputs();
   }
 
@@ -268,6 +284,7 @@ export class PathEditor {
 
   #drawPath(): void {
     this.#scene.setPath(this.model.points, this.model.selected);
+    this.#ui.close.disabled = this.model.length < 3 || this.model.closed;
     this.#ui.problem.textContent = this.model.problem() ?? '';
   }
 
@@ -301,6 +318,6 @@ export class PathEditor {
     if (!d || e.pointerId !== d.pointer) return;
     this.#drag = null;
     this.#scene.controls.enabled = true;
-    this.#host.changed(true);
+    this.#pointMoved(d.index, true);
   }
 }

@@ -18,6 +18,26 @@ export const ADD_STEP = 2;
 export const PRESETS = ['s-curve', 'spiral', 'heart'] as const;
 export type Preset = (typeof PRESETS)[number];
 
+/** A last point this close to the first (m) snaps onto it: the loop is closed. */
+export const SNAP = 0.5;
+
+/**
+ * What a typed coordinate sets, and why it is not what was typed: `raw` as the
+ * field holds it (a number field holds '' for what is not a number), `old` the
+ * value in use. Not a number: the old value stays; beyond the bound (1e9, 1e400):
+ * the bound. `note` says which, in one line; null when the typed value is used.
+ */
+export function readCoordinate(raw: string, old: number, axis: string): { value: number; note: string | null } {
+  const t = raw.trim();
+  const v = Number(t);
+  if (t === '' || Number.isNaN(v)) return { value: old, note: `${axis}: not a number; kept ${old}.` };
+  if (Math.abs(v) > MAX_COORD) {
+    const c = clampCoord(v);
+    return { value: c, note: `${axis}: ${t} is beyond ±${MAX_COORD} m, the bound of a path; set to ${c}.` };
+  }
+  return { value: v, note: null };
+}
+
 function clampCoord(x: number): number {
   return Math.max(-MAX_COORD, Math.min(MAX_COORD, x));
 }
@@ -126,6 +146,46 @@ export class PathModel {
       if (Number.isFinite(x)) q[k] = clampCoord(x);
     }
     this.name = null;
+    return true;
+  }
+
+  /** True when the path ends where it starts (a loop): its last point is its first. */
+  get closed(): boolean {
+    const n = this.#points.length;
+    const a = this.#points[0];
+    const b = this.#points[n - 1];
+    return n >= 3 && !!a && !!b && a[0] === b[0] && a[1] === b[1] && a[2] === b[2];
+  }
+
+  /**
+   * Snaps the last point onto the first when it lies within `SNAP` of it (a path
+   * of 3 points or more); true when it did.
+   */
+  snapEnd(): boolean {
+    const n = this.#points.length;
+    const a = this.#points[0];
+    const b = this.#points[n - 1];
+    if (n < 3 || !a || !b || this.closed) return false;
+    if (Math.hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]) > SNAP) return false;
+    this.#points[n - 1] = [a[0], a[1], a[2]];
+    this.name = null;
+    return true;
+  }
+
+  /**
+   * Closes the loop: the last point snaps onto the first if it is near it, else a
+   * last point is added on the first (and selected). False for fewer than 3 points
+   * (a loop of 2 would go there and back) or a loop already closed.
+   */
+  close(): boolean {
+    const n = this.#points.length;
+    const a = this.#points[0];
+    if (n < 3 || !a || this.closed) return false;
+    if (!this.snapEnd()) {
+      this.#points.push([a[0], a[1], a[2]]);
+      this.name = null;
+    }
+    this.#selected = this.#points.length - 1;
     return true;
   }
 

@@ -20,6 +20,10 @@ const BODY = 0xd9773f;
 const CENTRAL = 0xffd34d;
 const GRID_CELL = 2;
 const PATH_COLOUR = 0xfff2a8;
+/** The arrow on a path's first point. */
+const START_COLOUR = 0x3ddc84;
+/** A direction arrow about this often along a path (m). */
+const DIRECTION_EVERY = 3;
 const HANDLE = 0x7cc8e4;
 const HANDLE_SELECTED = 0xff5fa2;
 /** A path handle's radius on screen (CSS pixels), whatever the distance: small enough to see the scene past it. */
@@ -63,6 +67,9 @@ export class SwimScene {
   readonly #move = new THREE.Vector3();
   readonly #path = new THREE.Group();
   #pathLine: THREE.Line | null = null;
+  /** Where the path starts (a green arrow) and which way it runs (arrows along it). */
+  #pathMarks: THREE.Mesh[] = [];
+  readonly #arrowGeometry = new THREE.ConeGeometry(0.16, 0.5, 12).rotateX(Math.PI / 2);
   #handles: THREE.Mesh[] = [];
   /** A unit sphere, scaled each frame to HANDLE_PX on screen. */
   readonly #handleGeometry = new THREE.SphereGeometry(1, 16, 10);
@@ -229,6 +236,12 @@ export class SwimScene {
       this.#path.remove(h);
     }
     this.#handles = [];
+    for (const m of this.#pathMarks) {
+      (m.material as THREE.Material).dispose();
+      this.#path.remove(m);
+    }
+    this.#pathMarks = [];
+    this.#markDirection(points);
     if (points.length >= 2) {
       const geometry = new THREE.BufferGeometry().setFromPoints(points.map((p) => new THREE.Vector3(p[0], p[1], p[2])));
       this.#pathLine = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: PATH_COLOUR, fog: false }));
@@ -246,6 +259,50 @@ export class SwimScene {
     });
     this.#selectedHandle = selected;
     this.#sizeHandles();
+  }
+
+  /**
+   * The start (a green arrow on the first point, along the first segment) and the
+   * direction (an arrow about every 3 m of path, pointing the way it runs), so a
+   * loop shows where it begins and which way round it goes.
+   */
+  #markDirection(points: readonly Vec3[]): void {
+    const v = points.map((p) => new THREE.Vector3(p[0], p[1], p[2]));
+    const arrow = (at: THREE.Vector3, dir: THREE.Vector3, colour: number, scale: number): void => {
+      const m = new THREE.Mesh(this.#arrowGeometry, new THREE.MeshBasicMaterial({ color: colour, fog: false }));
+      m.position.copy(at);
+      m.lookAt(at.clone().add(dir));
+      m.scale.setScalar(scale);
+      m.name = colour === START_COLOUR ? 'path-start' : 'path-direction';
+      this.#pathMarks.push(m);
+      this.#path.add(m);
+    };
+    const first = v.findIndex((p, i) => i > 0 && p.distanceTo(v[0] as THREE.Vector3) > 1e-6);
+    if (first < 0) return;
+    const start = v[0] as THREE.Vector3;
+    arrow(start, (v[first] as THREE.Vector3).clone().sub(start).normalize(), START_COLOUR, 2);
+    let since = 0;
+    for (let i = 1; i < v.length; i++) {
+      const a = v[i - 1] as THREE.Vector3;
+      const b = v[i] as THREE.Vector3;
+      const len = a.distanceTo(b);
+      if (len < 1e-6) continue;
+      const dir = b.clone().sub(a).normalize();
+      let along = DIRECTION_EVERY - since;
+      while (along < len) {
+        arrow(a.clone().addScaledVector(dir, along), dir, PATH_COLOUR, 1);
+        along += DIRECTION_EVERY;
+      }
+      since = (since + len) % DIRECTION_EVERY;
+    }
+  }
+
+  /** How many start and direction marks the path shows (for the tests). */
+  get pathMarks(): { start: number; direction: number } {
+    return {
+      start: this.#pathMarks.filter((m) => m.name === 'path-start').length,
+      direction: this.#pathMarks.filter((m) => m.name === 'path-direction').length,
+    };
   }
 
   /** The path's points, for a fit or a pick (the handles' positions). */

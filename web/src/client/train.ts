@@ -187,7 +187,7 @@ export class TrainPanel {
     this.#view.saved = { generation: saved.generation, done: saved.done };
     this.#ui.savedNote.textContent = saved.done
       ? `A finished training of ${saved.name} (${saved.generations} generations, seed ${saved.settings.seed}), saved in this browser.`
-      : `Training of ${saved.name} saved in this browser at generation ${saved.generation} of ${saved.generations} (seed ${saved.settings.seed}, population ${saved.settings.population}).`;
+      : `Training of ${saved.name} saved in this browser after generation ${saved.generation} of ${saved.generations} (seed ${saved.settings.seed}, population ${saved.settings.population}).`;
     this.#ui.resume.hidden = saved.done;
     this.#ui.saved.hidden = false;
     this.#showHistory(saved.history);
@@ -373,7 +373,8 @@ export class TrainPanel {
         return;
       }
       case 'train-progress':
-        if (msg.run < this.#run) return;
+        // A batch's progress that arrives after the run stopped is of a generation that never ended.
+        if (msg.run < this.#run || this.#view.phase !== 'running') return;
         this.#view.generation = msg.generation;
         this.#view.workers = msg.workers;
         this.#host.setWorkers(msg.workers);
@@ -402,7 +403,7 @@ export class TrainPanel {
   }
 
   #championNote(): string {
-    return `${this.#name} with its best brain so far (generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`;
+    return `${this.#name} with its best brain so far (after generation ${this.#view.generation} of ${this.#view.generations}, best fitness ${fmt(this.#view.best, 3)}).`;
   }
 
   #championNow(): void {
@@ -455,10 +456,10 @@ export class TrainPanel {
           : `Press Train to train the creature's brain on the path in ${this.#workers} worker${this.#workers === 1 ? '' : 's'}.`
         : v.phase === 'running'
           ? this.#parts.pacer.waiting !== null
-            ? `Watching generation ${this.#parts.pacer.waiting}'s best brain before generation ${v.generation} (${v.generation} of ${v.generations} done).${this.#saver.note()}`
-            : `Training generation ${v.generation} of ${v.generations} (lower fitness is better).${this.#saver.note()}${this.#host.show.showsRun('train') ? '' : ' The scene shows another creature.'}`
+            ? `Watching generation ${this.#parts.pacer.waiting + 1}'s best brain before generation ${v.generation + 1} (${v.generation} of ${v.generations} done).${this.#saver.note()}`
+            : `Training generation ${Math.min(v.generation + 1, v.generations)} of ${v.generations} (${v.generation} done; lower fitness is better).${this.#saver.note()}${this.#host.show.showsRun('train') ? '' : ' The scene shows another creature.'}`
           : v.phase === 'stopped'
-            ? `Stopped at generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
+            ? `Stopped after generation ${v.generation} of ${v.generations}; the best brain so far swims the path.`
             : `Done: ${v.generations} generations, best fitness ${fmt(v.best, 3)}. Choose another path to see it follow that one.`;
   }
 }
