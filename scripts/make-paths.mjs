@@ -1,7 +1,9 @@
 #!/usr/bin/env node
 // Writes the shipped paths in public/paths/ (the paper's Figure 13: a twisted S to
-// train on, a spiral and a heart to test on; and a vertical S, a second training path). Each starts at the origin; each is
-// about 30 m long, about a minute of swimming for a stage-1 creature.
+// train on, a spiral and a heart to test on; and a level S, a second training path). Each starts at the origin; each is
+// about 30 m long, about a minute of swimming for a stage-1 creature. y is up, as the
+// page draws it (the water has no gravity: up is only how a path is shown), and each
+// description says how the path looks so.
 //   node scripts/make-paths.mjs
 import { writeFileSync } from 'node:fs';
 
@@ -28,12 +30,12 @@ const range = (n, f) => Array.from({ length: n + 1 }, (_, i) => f(i / n));
 
 write(
   's-curve',
-  'A twisted S: two opposite bends in x-y while rising and falling in z.',
+  'A twisted S: two opposite bends up and down in the upright x-y plane (y is up), swinging out and back in z, towards the viewer.',
   range(40, (u) => [24 * u, 5 * Math.sin(2 * Math.PI * u), 2.5 * Math.sin(Math.PI * u)]),
 );
 write(
   'spiral',
-  'A helix of radius 4 m climbing 2.5 m a turn, 1.2 turns.',
+  'A helix of radius 4 m about a level axis (z; y is up), advancing 2.5 m a turn, 1.2 turns: a coil lying on its side.',
   range(48, (u) => {
     const a = 1.2 * 2 * Math.PI * u;
     return [4 * Math.sin(a), 4 * (1 - Math.cos(a)), 2.5 * (a / (2 * Math.PI))];
@@ -41,7 +43,7 @@ write(
 );
 write(
   'heart',
-  'The classic heart curve, 0.32 m a unit, open at its top cusp.',
+  'The classic heart curve, 0.32 m a unit, standing upright in the x-y plane (y is up), open at its top cusp.',
   range(60, (u) => {
     const t = 0.25 + (2 * Math.PI - 0.5) * u;
     const x = 16 * Math.sin(t) ** 3;
@@ -50,7 +52,7 @@ write(
   }),
 );
 write(
-  'vertical-s',
-  'A training path for the several-paths remedy: an S in the vertical x-z plane (up, then down).',
+  'level-s',
+  'A training path for the several-paths remedy: an S lying level in the x-z plane (y is up), bending left, then right, rising 1.5 m in y and falling again.',
   range(40, (u) => [24 * u, 1.5 * Math.sin(Math.PI * u), 5 * Math.sin(2 * Math.PI * u)]),
 );
