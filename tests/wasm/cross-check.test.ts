@@ -116,6 +116,24 @@ describe('follow and bench: native CLI and wasm under Node', () => {
     });
   }
 
+  // The shapes people draw, followed to their end by the shipped follower: the
+  // reached arc, the branch and the target are the same bits natively and in wasm.
+  for (const shape of ['eight-at-start', 'square']) {
+    it(`prints the same follow JSON on ${shape}, to its end`, () => {
+      const file = join(ROOT, 'tests', 'fixtures', 'paths', `${shape}.json`);
+      const follower = join(ROOT, 'public', 'creatures', 's-curve-follower.json');
+      const args = ['--creature', follower, '--path', file];
+      const want = native(['follow', ...args]);
+      const got = spawnSync(process.execPath, [FOLLOW_WASM, ...args], { cwd: ROOT, encoding: 'utf8' });
+      expect(got.status, got.stderr).toBe(0);
+      expect(got.stdout).toBe(want);
+      const r = JSON.parse(got.stdout);
+      // It swam there: the follow ran until the end was reached, not a few steps.
+      expect(r.progress).toBeGreaterThan(0.999);
+      expect(r.steps).toBeGreaterThan(1000);
+    });
+  }
+
   it('refuses a bad path with one error line and exit 2', () => {
     const bad = join(dir, 'bad-path.json');
     writeFileSync(bad, '{"format":"evoswim-path","version":1,"points":[[0,0,0]]}');

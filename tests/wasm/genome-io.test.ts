@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { checkGenomeText, exportGenome } from '../../web/src/client/genome-file';
-import { Evolution, Swimmer, evaluateJson, randomGenome, swimJson } from '../../web/src/wasm';
+import { Evolution, Swimmer, evaluateJson, randomGenome, swimJson, validateGenome } from '../../web/src/wasm';
 import { REFERENCE, initWasm } from './helpers';
 
 beforeAll(() => initWasm());
@@ -70,5 +70,25 @@ describe("the swimmer's report is evoswim swim's", () => {
     } finally {
       s.free();
     }
+  });
+});
+
+describe('a body whose parts sit inside one another is refused on import', () => {
+  // Ten parts in a chain within Table 1, each folded back onto its parent
+  // (theta = phi = delta = pi): all ten in one place. The CLI refuses it with
+  // the same line (cli/tests/edges.rs).
+  const folded = JSON.stringify({
+    format: 'evoswim-genome',
+    version: 1,
+    cycle_duration: 0.8,
+    root: 0,
+    nodes: [{ length: 1, radius: 0.4, recursion_limit: 10, dofs: [{ min: -0.6, max: 0.6, controller: { points: [0.5, -0.5], phase: 0 } }] }],
+    edges: [{ from: 0, to: 0, l_percent: 1, theta: Math.PI, phi: Math.PI, delta: Math.PI, length_scale: 1, radius_scale: 1 }],
+  });
+  it('passes the schema, and the core names the two parts and the overlap in one line', () => {
+    checkGenomeText(folded, 'folded.json');
+    const want = /^nodes: body parts 0 and 5 \(nodes 0 and 0\) overlap by 0\.80 m at rest, more than the contact can push apart/;
+    expect(() => validateGenome(folded)).toThrow(want);
+    expect(() => new Swimmer(folded, 0.05)).toThrow(want);
   });
 });
