@@ -221,6 +221,15 @@ describe('the gallery, export and import in Chromium', () => {
     const s = await hook('steps');
     await waitSteps(s + 10);
     assert.equal(await errorText(), '');
+    // Step 2's creature is the one the gallery chose: "Swim the path" swims it, brain on.
+    assert.equal(await page.getByTestId('follow-creature').inputValue(), follower.file);
+    await page.getByTestId('follow-start').click();
+    await waitFor('the follower swims the path again', () => window.__evoswim.mode() === 'follow' && /^s-curve-follower .*following the path\./.test(window.__evoswim.showing().note ?? '') && window.__evoswim.target() !== null);
+    assert.equal(canonical(await hook('genome')), canonical(read(follower.file)));
+    // And a swimmer chosen in the gallery is the one step 2 uses next.
+    await choose('swimmer-seed1');
+    assert.equal(await page.getByTestId('follow-creature').inputValue(), seed1.file);
+    await choose('s-curve-follower');
   });
 
   it('holds the camera still with "follow camera" off, and follows the creature with it on', async () => {

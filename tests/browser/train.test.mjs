@@ -68,6 +68,37 @@ describe('stage 2: the path editor and training in Chromium', () => {
     assert.equal(await page.getByTestId('path-preset').inputValue(), '');
   });
 
+  it('shows the value in use in a point field, and says why it differs from what was typed', async () => {
+    await page.getByRole('button', { name: 'select point 2', exact: true }).click();
+    const x = page.getByLabel('point 2 x (m)');
+    await x.fill('1e9');
+    await x.press('Enter');
+    await waitFor('1e9 is held to the bound', () => window.__evoswim.path()[1][0] === 10000);
+    assert.equal(await x.inputValue(), '10000');
+    assert.match((await page.getByTestId('point-note').textContent()) ?? '', /1e9 is beyond ±10000 m.*set to 10000/);
+    await x.fill('2.5');
+    await x.press('Enter');
+    await waitFor('a plain value is used as typed', () => window.__evoswim.path()[1][0] === 2.5);
+    assert.equal(await page.getByTestId('point-note').textContent(), '');
+  });
+
+  it('closes a loop and shows where the path starts and which way it runs', async () => {
+    await page.getByTestId('path-preset').selectOption('heart');
+    await waitFor('the heart loads', () => window.__evoswim.path().length === 61);
+    const marks = await hook('pathMarks');
+    assert.equal(marks.start, 1);
+    // About one arrow every 3 m of a 31.9 m path.
+    assert.ok(marks.direction >= 9 && marks.direction <= 11, JSON.stringify(marks));
+    await page.getByTestId('path-close').click();
+    // The heart's ends lie 0.16 m apart, at its cusp: the last point snaps onto the first.
+    await waitFor('the last point on the first closes the loop', () => {
+      const p = window.__evoswim.path();
+      return p.length === 61 && p[60].every((v, k) => v === p[0][k]);
+    });
+    assert.equal(await page.getByTestId('path-close').isDisabled(), true);
+    assert.match((await page.getByTestId('point-note').textContent()) ?? '', /loop is closed/);
+  });
+
   it('says why a path of fewer than 2 points cannot be trained, and keeps working', async () => {
     // Load the spiral again, then cut a copy down to one point.
     await page.getByTestId('path-preset').selectOption('heart');

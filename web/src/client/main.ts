@@ -230,6 +230,7 @@ if (import.meta.env.MODE === 'test') {
     target: () => sim.target,
     trail: () => scene.trailDots,
     path: () => editor.model.points,
+    pathMarks: () => scene.pathMarks,
     selectedPoint: () => editor.model.selected,
     handle: (i) => {
       const p = editor.model.points[i];

@@ -38,6 +38,8 @@ export interface TestHooks {
   trail(): number;
   /** The editor's points. */
   path(): number[][];
+  /** The path's start arrow and direction arrows drawn in the scene. */
+  pathMarks(): { start: number; direction: number };
   /** The editor's selected point, or -1. */
   selectedPoint(): number;
   /** Where point `i` of the path is drawn on the canvas (client px), with its handle's radius on screen, or null. */
