@@ -187,10 +187,11 @@ fn in_stage_2_a_brain_that_does_not_move_scores_worse_than_one_that_swims_half_t
             assert!(f.step());
             steps += 1;
         }
-        if f.reached_arc() < 0.5 * path.length() {
-            eprintln!("{name}: the trained brain does not swim the first half ({:.3})", f.report().progress);
-            continue;
-        }
+        assert!(
+            f.reached_arc() >= 0.5 * path.length(),
+            "{name}: the trained brain does not swim the first half ({:.3})",
+            f.report().progress
+        );
         // Stage 2's settings for a run of that length (abort at a heading failure).
         let settings = FollowSettings {
             steps,

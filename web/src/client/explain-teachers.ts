@@ -183,9 +183,17 @@ export const TEACHER_SECTIONS: readonly TeacherSection[] = [
     stage 1 evolved it.
   </p>
   <p>
-    The <strong>target point</strong> (Figure 7): find the part of the path nearest the centre of mass; draw the velocity
+    <strong>How far along</strong>: the page keeps the furthest point of the path the creature has swum to, moving it only
+    forward along the path, only to points the centre of mass came within a body length of, and never further in a step
+    than the creature swam. So a figure eight's crossing, a loop's start or the next turn of a spiral is not counted as
+    reached before the creature swam the path between. The paper measures from the nearest part of the path, which on such
+    a path may be a part not yet swum; here "nearest" means nearest on the stretch just ahead of how far along it is.
+  </p>
+  <p>
+    The <strong>target point</strong> (Figure 7): find the part of that stretch nearest the centre of mass; draw the velocity
     arrow (one second long) from the centre of mass; the target is where the path crosses the plane through the arrow's tip,
-    square to that part of the path. A faster creature looks further ahead. It is the magenta marker in the scene.
+    square to that part of the path (round a sharp corner: as far along the path as the tip is ahead). A faster creature
+    looks further ahead. It is the magenta marker in the scene.
   </p>
   <p class="equation" role="math" aria-label="equation 11">
     <var>f</var> = ∫ ( <var>k</var><sub>1</sub> <var>d</var><sub>min</sub>(<var>t</var>) − <var>k</var><sub>2</sub> <var>v</var><sub>t</sub>(<var>t</var>) − <var>k</var><sub>3</sub> <var>a</var><sub>T</sub>(<var>t</var>) ) d<var>t</var>,
@@ -193,7 +201,7 @@ export const TEACHER_SECTIONS: readonly TeacherSection[] = [
     <span class="eqno">(11)</span>
   </p>
   <p>
-    Lower is better. <var>d</var><sub>min</sub> is the distance from the centre of mass to the path (a penalty);
+    Lower is better. <var>d</var><sub>min</sub> is the distance from the centre of mass to that stretch of the path (a penalty);
     <var>v</var><sub>t</sub> the speed along the path's direction there and <var>a</var><sub>T</sub> the acceleration
     towards the target point (both rewards). The settings panel's <em>Path following: equation 11</em> sets
     <var>k</var><sub>1</sub>, <var>k</var><sub>2</sub>, <var>k</var><sub>3</sub> for the next training.
