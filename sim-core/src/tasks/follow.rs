@@ -6,7 +6,11 @@
 //! cycle the brain's outputs are sampled and held (`crate::creature::brain`); one physics step;
 //! then equation 11's integrand `k1 d_min - k2 v_t - k3 a_T` (lower is better):
 //! d_min the distance to the path, v_t the centre of mass velocity along the nearest
-//! segment's direction, a_T its acceleration towards the target point.
+//! segment's direction, a_T its acceleration towards the target point. "The path"
+//! and "nearest" are the branch the creature is on (`Follower::branch`): the stretch
+//! from the reached arc to a body length beyond it, never a stretch of a path that
+//! crosses or passes near itself that the creature has not swum to (docs/model.md,
+//! "Stage 2").
 //!
 //! Before the run the creature is set on the path: turned about its centre of mass so
 //! that the way it swims straight (measured over `ORIENT_STEPS` with the brain off)
@@ -128,8 +132,10 @@ pub struct FollowReport {
     pub steps: u32,
     pub mean_dmin: f64,
     pub max_dmin: f64,
-    /// Arc length of the furthest path point reached (come within one body length
-    /// of, following the path: see `Path::advance`), over the path's length.
+    /// The reached arc over the path's length: how far along the path the creature
+    /// has swum, moved only forward along the path, only to points the centre of
+    /// mass came within a body length of, by at most what it swam in a step
+    /// (`Path::advance`). 0 at the start.
     pub progress: f64,
     pub mean_path_speed: f64,
     pub heading_failure: bool,
