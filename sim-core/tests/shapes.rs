@@ -55,7 +55,12 @@ struct Trace {
 
 /// Runs `g` on `path` as `evoswim follow` does (its step count and end), watching it.
 fn run(g: &Genotype, path: &Path) -> Trace {
-    let (settings, place) = report_settings(g, path, None, &Default::default()).unwrap();
+    run_in(g, path, &Default::default())
+}
+
+/// `run` with the given physics.
+fn run_in(g: &Genotype, path: &Path, physics: &sim_core::physics::world::PhysicsSettings) -> Trace {
+    let (settings, place) = report_settings(g, path, None, physics).unwrap();
     let mut f = Follower::with(g, g.brain.as_ref(), path.clone(), &place, &settings);
     let mut t = Trace {
         reached: vec![f.reached_arc()],
@@ -130,6 +135,25 @@ fn progress_on_the_shapes_people_draw_is_the_path_swum() {
             t.swum.last().unwrap(),
             t.ended_at_end
         );
+    }
+}
+
+#[test]
+fn at_the_reference_physics_too() {
+    // The figure eight from its crossing (done after 5 steps before) and the
+    // zigzag (progress jumped 10 m a step), with 50 physics steps a step.
+    use sim_core::physics::world::{PhysicsSettings, REFERENCE_SUBSTEPS};
+    let g = follower_genome();
+    let reference = PhysicsSettings::default().with_substeps(REFERENCE_SUBSTEPS);
+    for name in ["eight-at-start", "zigzag"] {
+        let path = shape(name);
+        let t = run_in(&g, &path, &reference);
+        check(name, &path, &t);
+        let d = run(&g, &path);
+        let (a, b) = (*t.reached.last().unwrap(), *d.reached.last().unwrap());
+        eprintln!("{name}: reference {a:.2} m, default {b:.2} m");
+        // The default physics and the reference agree within a body length.
+        assert!((a - b).abs() <= t.body_length, "{name}: {a} vs {b}");
     }
 }
 
