@@ -16,9 +16,10 @@ import { NATIVE, ROOT, initWasm } from './helpers';
 
 const CREATURE = join(ROOT, 'public/creatures/swimmer-seed2.json');
 const PATH = join(ROOT, 'public/paths/s-curve.json');
-// Seed 12: the champion comes from the last generation, not the all-zero brain of generation 0
-// (with the shipped swimmer-seed2 of 2026-12-15; most seeds of so small a run keep the zero brain).
-const SMALL: TrainSettings = { seed: 13, population: 6, generations: 3, steps: 100 };
+// Seed 16: the champion is a trained brain, not the all-zero brain of generation 0 (with the
+// shipped swimmer-seed2, and d_min and v_t on the branch at the reached arc, 2026-12-18; most
+// seeds of so small a run keep the zero brain: of seeds 13 to 40, 16, 18, 20, 24, 28, ... do not).
+const SMALL: TrainSettings = { seed: 16, population: 6, generations: 3, steps: 100 };
 
 let dir: string;
 const trainers: TrainCoordinator[] = [];
