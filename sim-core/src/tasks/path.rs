@@ -205,7 +205,8 @@ impl Path {
     /// near a later turn of a spiral, a crossing of a figure eight or the far side of
     /// a zigzag has not swum the path between. Returns the new arc.
     pub fn advance(&self, reached: f32, x: Vec3, reach: f32, step: f32) -> f32 {
-        if !(step > 0.0) {
+        // A step of 0 (or not a number) moves nothing.
+        if step.is_nan() || step <= 0.0 {
             return reached;
         }
         let near = self.nearest_between(x, reached, reached + step);
