@@ -106,9 +106,13 @@ fn check(name: &str, path: &Path, t: &Trace) {
             t.target[k - 1]
         );
         if k >= 2 {
-            // Nor does it jump back to another branch: what it can lose in a step is
-            // bounded by the look-ahead (the velocity times 1 s, which changes little
-            // in 0.05 s) and the step swum, far less than a body length.
+            // Nor does it jump back to another branch. Within a step it may fall
+            // back by what the look-ahead loses (the velocity times 1 s shrinks as
+            // the creature slows within a stroke, and the branch's nearest point
+            // moves back round a bend: at most 1.3 m on these shapes), but never by
+            // half a body length. (A target held from running back at all was
+            // tried: it ran ahead of the creature round the zigzag's and the curl's
+            // turns, and the follower lost both.)
             let drop = t.target[k - 2] - t.target[k - 1];
             assert!(drop < 0.5 * l, "{name}: step {k}: the target ran back {drop} m");
         }
@@ -127,8 +131,9 @@ fn progress_on_the_shapes_people_draw_is_the_path_swum() {
         let t = run(&g, &path);
         check(name, &path, &t);
         let last = *t.reached.last().unwrap();
+        let back = t.target.windows(2).map(|w| w[0] - w[1]).fold(0.0f32, f32::max);
         eprintln!(
-            "{name}: {:.1} m long, {} steps, reached {last:.2} m ({:.3}), swum {:.2} m, ended at end: {}",
+            "{name}: {:.1} m long, {} steps, reached {last:.2} m ({:.3}), swum {:.2} m, ended at end: {}, target's largest step back {back:.3} m",
             path.length(),
             t.reached.len() - 1,
             last / path.length(),
