@@ -158,7 +158,12 @@ describe('nothing lost: worker faults and reloads in Chromium', () => {
     const cdp = await browser.context.newCDPSession(page);
     const crashed = new Promise((resolve) => page.once('crash', resolve));
     void cdp.send('Page.crash').catch(() => {}); // never answers: the renderer is gone
-    await Promise.race([crashed, new Promise((resolve) => setTimeout(resolve, 5000))]);
+    // Bounded, and the bound must not be what ended the wait: the tab crashed.
+    const outcome = await Promise.race([
+      crashed.then(() => 'crashed'),
+      new Promise((resolve) => setTimeout(() => resolve('no crash within 5 s'), 5000)),
+    ]);
+    assert.equal(outcome, 'crashed', 'Page.crash took the renderer down');
     const old = page;
     page = await browser.context.newPage();
     await old.close().catch(() => {});
