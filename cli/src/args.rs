@@ -515,7 +515,7 @@ mod tests {
             (with(&["extra"]), "extra: unexpected argument"),
             (
                 with(&["--physics", "exact"]),
-                "--physics must be adaptive, fixed or paper, not \"exact\"",
+                "--physics must be adaptive, rosenbrock, fixed or paper, not \"exact\"",
             ),
             (
                 with(&["--engine", "x"]),

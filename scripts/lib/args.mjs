@@ -82,7 +82,7 @@ export function physicsJson(flags) {
   const p = {};
   if (flags.has('--physics')) {
     const name = flags.get('--physics');
-    if (!['adaptive', 'fixed', 'paper'].includes(name)) throw new UsageError('--physics', `must be adaptive, fixed or paper, not ${JSON.stringify(name)}`);
+    if (!['adaptive', 'rosenbrock', 'fixed', 'paper'].includes(name)) throw new UsageError('--physics', `must be adaptive, rosenbrock, fixed or paper, not ${JSON.stringify(name)}`);
     p.integrator = name;
   }
   if (flags.has('--substeps')) {

@@ -51,13 +51,8 @@ fn converges(name: &str, g: &Genotype, steps: u32) -> (SwimReport, SwimReport) {
     (d, r)
 }
 
-fn shipped(name: &str) -> Genotype {
-    let p = format!("{}/../public/creatures/{name}", env!("CARGO_MANIFEST_DIR"));
-    Genotype::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap()
-}
-
-#[test]
-fn every_shipped_creature_converges_and_stays_solid() {
+/// The file names of the shipped creatures, sorted.
+fn shipped_names() -> Vec<String> {
     let dir = format!("{}/../public/creatures", env!("CARGO_MANIFEST_DIR"));
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
@@ -65,6 +60,17 @@ fn every_shipped_creature_converges_and_stays_solid() {
         .filter(|n| n.ends_with(".json"))
         .collect();
     names.sort();
+    names
+}
+
+fn shipped(name: &str) -> Genotype {
+    let p = format!("{}/../public/creatures/{name}", env!("CARGO_MANIFEST_DIR"));
+    Genotype::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+#[test]
+fn every_shipped_creature_converges_and_stays_solid() {
+    let names = shipped_names();
     assert!(names.len() >= 4, "{names:?}");
     for name in &names {
         let (d, r) = converges(name, &shipped(name), 500);
@@ -86,13 +92,7 @@ fn every_shipped_creature_converges_and_stays_solid() {
 /// default is held to a converged figure, not to one more integrator's.
 #[test]
 fn the_reference_is_itself_converged() {
-    let dir = format!("{}/../public/creatures", env!("CARGO_MANIFEST_DIR"));
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".json"))
-        .collect();
-    names.sort();
+    let names = shipped_names();
     for name in &names {
         let g = shipped(name);
         let r50 = run(&g, 500, reference());

@@ -963,20 +963,7 @@ impl Swimmer {
             torque += work.forces[i].1 * tab.b[i];
         }
         let result = if ok {
-            let mut next = std::mem::replace(&mut work.stages.next, BodyState::placeholder());
-            y0.combined(&k, tab.b, h, &mut next);
-            let err = if tol > 0.0 {
-                let mut emb = std::mem::replace(&mut work.stages.embedded, BodyState::placeholder());
-                y0.combined(&k, tab.b_hat, h, &mut emb);
-                let e = integrator::error_norm(&next, &emb, tol);
-                work.stages.embedded = emb;
-                e
-            } else {
-                0.0
-            };
-            let fb = self.engine.featherstone_mut();
-            fb.articulation_mut().restore(&next);
-            work.stages.next = next;
+            let err = self.finish_step(work, y0, &k, tab.b, tab.b_hat, h, tol);
             Some((err, force, torque, before.com + com_v * h))
         } else {
             None
@@ -984,6 +971,37 @@ impl Swimmer {
         work.stages.k = k;
         work.stages.stage = stage;
         result
+    }
+
+    /// The end of a Runge-Kutta step of `h` from `y0`: the solution `y0 + h sum
+    /// b_i rates_i` put in the engine, and the error norm against the embedded
+    /// solution's weights `b_hat` (0 when `tol` is 0).
+    #[allow(clippy::too_many_arguments)]
+    fn finish_step(
+        &mut self,
+        work: &mut Work,
+        y0: &BodyState,
+        rates: &[BodyRate],
+        b: &[f32],
+        b_hat: &[f32],
+        h: f32,
+        tol: f32,
+    ) -> f32 {
+        let mut next = std::mem::replace(&mut work.stages.next, BodyState::placeholder());
+        y0.combined(rates, b, h, &mut next);
+        let err = if tol > 0.0 {
+            let mut emb = std::mem::replace(&mut work.stages.embedded, BodyState::placeholder());
+            y0.combined(rates, b_hat, h, &mut emb);
+            let e = integrator::error_norm(&next, &emb, tol);
+            work.stages.embedded = emb;
+            e
+        } else {
+            0.0
+        };
+        let fb = self.engine.featherstone_mut();
+        fb.articulation_mut().restore(&next);
+        work.stages.next = next;
+        err
     }
 
     /// One linearly implicit ROS34PW2 step of `h` from the engine's state at time `t`
@@ -1094,20 +1112,8 @@ impl Swimmer {
             torque += work.forces[i].1 * ros.b_k[i];
         }
         let result = if ok {
-            let mut next = std::mem::replace(&mut work.stages.next, BodyState::placeholder());
-            y0.combined(&u, &work.ros.m, h, &mut next);
-            let err = if tol > 0.0 {
-                let mut emb = std::mem::replace(&mut work.stages.embedded, BodyState::placeholder());
-                y0.combined(&u, &work.ros.m_hat, h, &mut emb);
-                let e = integrator::error_norm(&next, &emb, tol);
-                work.stages.embedded = emb;
-                e
-            } else {
-                0.0
-            };
-            let fb = self.engine.featherstone_mut();
-            fb.articulation_mut().restore(&next);
-            work.stages.next = next;
+            let (m, m_hat) = (work.ros.m, work.ros.m_hat);
+            let err = self.finish_step(work, y0, &u, &m, &m_hat, h, tol);
             Some((err, force, torque, before.com + com_v * h))
         } else {
             None
