@@ -7,7 +7,7 @@ import { UsageError, runCli, parseDt, parseFlags, parseSteps, physicsJson } from
 import { loadPkg } from './lib/wasm-node.mjs';
 import { readCreature } from './lib/files.mjs';
 
-const USAGE = 'usage: npm run --silent swim:wasm -- --creature FILE [--steps N] [--dt X] [--substeps K] [--physics adaptive|fixed|paper] [--quiet]\n';
+const USAGE = 'usage: npm run --silent swim:wasm -- --creature FILE [--steps N] [--dt X] [--substeps K] [--physics adaptive|rosenbrock|fixed|paper] [--quiet]\n';
 
 async function main(argv) {
   if (argv.includes('--help') || argv.includes('-h')) {

@@ -299,7 +299,7 @@ fn cmd_bench(a: args::BenchArgs) -> Result<String, Failure> {
 }
 
 /// The physics flags every simulating command takes, over `base` (the settings
-/// file's, or the defaults): `--physics adaptive|fixed|paper`, `--substeps K` (K
+/// file's, or the defaults): `--physics adaptive|rosenbrock|fixed|paper`, `--substeps K` (K
 /// equal physics steps a step; 50 is the reference) and the muscles'.
 fn physics(a: &PhysicsArgs, base: PhysicsSettings) -> Result<PhysicsSettings, Failure> {
     let mut p = base;

@@ -344,7 +344,7 @@ fn help_lists_the_commands_and_each_commands_flags() {
         "[default: 500]",
         "--substeps <K>",
         "--poses <FILE.jsonl>",
-        "[possible values: adaptive, fixed, paper]",
+        "[possible values: adaptive, rosenbrock, fixed, paper]",
     ] {
         assert!(text.contains(flag), "{flag} missing from {text}");
     }

@@ -75,7 +75,7 @@ export function wholeFlag(flags, name, fallback, [min, max] = [1, Number.MAX_SAF
 
 /** One line, whatever the message held. */
 /**
- * `--substeps K` and `--physics adaptive|fixed|paper`, as the native CLI takes
+ * `--substeps K` and `--physics adaptive|rosenbrock|fixed|paper`, as the native CLI takes
  * them, as sim-core `PhysicsSettings` JSON text; undefined for the default.
  */
 export function physicsJson(flags) {

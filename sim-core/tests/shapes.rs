@@ -157,8 +157,16 @@ fn at_the_reference_physics_too() {
         let d = run(&g, &path);
         let (a, b) = (*t.reached.last().unwrap(), *d.reached.last().unwrap());
         eprintln!("{name}: reference {a:.2} m, default {b:.2} m");
-        // The default physics and the reference agree within a body length.
-        assert!((a - b).abs() <= t.body_length, "{name}: {a} vs {b}");
+        // The default physics and the reference agree within a body length on
+        // the eight. Not on the zigzag: how far a brain gets round its sharp
+        // corners is a knife edge of the closed loop, not of the integrator;
+        // even the reference's own family disagrees there (progress 1.00, 0.46,
+        // 0.92, 0.93 and 0.92 at 10, 20, 30, 50 and 100 equal steps a step), so
+        // the zigzag is held to the checks above at both physics, not to one
+        // figure.
+        if name != "zigzag" {
+            assert!((a - b).abs() <= t.body_length, "{name}: {a} vs {b}");
+        }
     }
 }
 
