@@ -137,8 +137,16 @@ function brainWeights(genome: string | null): number[] {
 
 describe('stage 2 training through the coordinator', () => {
   it('gives the same history and champion with 1 and 3 workers, in any order', () => {
-    const one = train(SMALL, 1, 1);
-    const three = train(SMALL, 3, 2);
+    // A run this small often keeps the zero brain as its champion; which seeds
+    // do not moves with every change of the physics or the fitness, so take the
+    // first seed from SMALL's whose champion is a trained brain (there must be one).
+    let settings = SMALL;
+    let one = train(settings, 1, 1);
+    while (!brainWeights(one.champion).some((w) => w !== 0) && settings.seed < SMALL.seed + 30) {
+      settings = { ...settings, seed: settings.seed + 1 };
+      one = train(settings, 1, 1);
+    }
+    const three = train(settings, 3, 2);
     expect(one.history).toHaveLength(SMALL.generations);
     expect(one.history.map((h) => h.generation)).toEqual([0, 1, 2]);
     for (const h of one.history) expect(h.survivors + h.heading_failures + h.blew_up).toBeLessThanOrEqual(SMALL.population);
