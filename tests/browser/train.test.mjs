@@ -100,11 +100,12 @@ describe('stage 2: the path editor and training in Chromium', () => {
   });
 
   it('says why a path of fewer than 2 points cannot be trained, and keeps working', async () => {
-    // Load the spiral again, then cut a copy down to one point.
-    await page.getByTestId('path-preset').selectOption('heart');
-    await waitFor('the heart loads', () => window.__evoswim.path().length === 61);
+    // Load the spiral (the heart is the preset shown: choosing it again would
+    // race its reload against the deletions), then cut a copy down to one point.
+    await page.getByTestId('path-preset').selectOption('spiral');
+    await waitFor('the spiral loads', () => window.__evoswim.path().length === 49);
     await page.evaluate(() => {
-      for (let i = 0; i < 60; i++) document.querySelector('[data-testid="path-delete"]').click();
+      for (let i = 0; i < 48; i++) document.querySelector('[data-testid="path-delete"]').click();
     });
     await waitFor('one point left', () => window.__evoswim.path().length === 1);
     await page.getByTestId('train-start').click();
