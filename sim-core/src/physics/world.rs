@@ -274,8 +274,22 @@ struct Work {
     /// Per part: external force and torque of the evaluation under way.
     external: Vec<(Vec3, Vec3)>,
     capsules: Vec<Capsule>,
-    /// The linearly implicit steps' (`Integrator::Adaptive`): the method, its
-    /// stages' `u`, the derivative at the start and at a stage, their sum.
+    /// The linearly implicit steps' (`Integrator::Rosenbrock` only).
+    ros: Option<Box<RosWork>>,
+    /// The state a physics step starts from.
+    y0: BodyState,
+    /// Each pair's overlap at the start of the physics step (`contact_step`).
+    depths: Vec<f32>,
+    /// The deepest overlap the stages of the physics step under way saw: counted
+    /// in `max_penetration` once the step is accepted (a rejected step never
+    /// happened).
+    stage_depth: f32,
+}
+
+/// What the linearly implicit steps need besides `Work`, allocated once.
+struct RosWork {
+    /// The method, its stages' `u`, the derivative at the start and at a stage,
+    /// their sum.
     ros: RosenbrockU,
     u: Vec<BodyRate>,
     f0: BodyRate,
@@ -288,17 +302,27 @@ struct Work {
     tau: Vec<f32>,
     qdd: Vec<f32>,
     response: HingeResponse,
-    /// The state a physics step starts from.
-    y0: BodyState,
-    /// Each pair's overlap at the start of the physics step (`contact_step`).
-    depths: Vec<f32>,
-    /// The deepest overlap the stages of the physics step under way saw: counted
-    /// in `max_penetration` once the step is accepted (a rejected step never
-    /// happened).
-    stage_depth: f32,
     /// The derivative at the start (`f0`, with `jac` and the pose in `response`)
     /// is that of the step about to be tried.
     f0_valid: bool,
+}
+
+impl RosWork {
+    fn new(links: usize) -> RosWork {
+        RosWork {
+            ros: ROS34PW2.transformed(),
+            u: (0..4).map(|_| BodyRate::zero(links)).collect(),
+            f0: BodyRate::zero(links),
+            f: BodyRate::zero(links),
+            r: BodyRate::zero(links),
+            jac: vec![(0.0, 0.0); links],
+            armature: vec![0.0; links],
+            tau: vec![0.0; links],
+            qdd: vec![0.0; links],
+            response: HingeResponse::new(links),
+            f0_valid: false,
+        }
+    }
 }
 
 /// One creature swimming in its own world, stepped with a fixed time step.
@@ -457,23 +481,13 @@ impl Swimmer {
         let work = match &engine {
             Engine::Featherstone(f) if settings.integrator != Integrator::Paper => {
                 let like = f.articulation().snapshot();
-                let links = like.q.len();
+                let implicit = settings.integrator == Integrator::Rosenbrock;
                 Some(Work {
                     stages: Stages::new(&like, BOGACKI_SHAMPINE.c.len()),
                     forces: vec![(Vec3::ZERO, Vec3::ZERO); BOGACKI_SHAMPINE.c.len()],
                     external: vec![(Vec3::ZERO, Vec3::ZERO); n],
                     capsules: Vec::with_capacity(n),
-                    ros: ROS34PW2.transformed(),
-                    u: (0..4).map(|_| BodyRate::zero(links)).collect(),
-                    f0: BodyRate::zero(links),
-                    f: BodyRate::zero(links),
-                    r: BodyRate::zero(links),
-                    jac: vec![(0.0, 0.0); links],
-                    armature: vec![0.0; links],
-                    tau: vec![0.0; links],
-                    qdd: vec![0.0; links],
-                    response: HingeResponse::new(links),
-                    f0_valid: false,
+                    ros: implicit.then(|| Box::new(RosWork::new(like.q.len()))),
                     y0: like.clone(),
                     depths: Vec::new(),
                     stage_depth: 0.0,
@@ -560,15 +574,9 @@ impl Swimmer {
 
     /// Each part's capsule now.
     pub fn capsules(&self) -> Vec<Capsule> {
-        self.phenotype
-            .parts
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let st = self.engine.state(i);
-                Capsule::new(st.position, st.rotation, p.length, p.radius)
-            })
-            .collect()
+        let mut out = Vec::with_capacity(self.phenotype.parts.len());
+        self.fill_capsules(&mut out);
+        out
     }
 
     /// The deepest overlap now of two parts that may touch (not parent and child,
@@ -790,12 +798,7 @@ impl Swimmer {
         }
         let mut deepest = 0.0f32;
         if !self.pairs.is_empty() {
-            work.capsules.clear();
-            for (i, p) in self.phenotype.parts.iter().enumerate() {
-                let st = self.engine.state(i);
-                work.capsules
-                    .push(Capsule::new(st.position, st.rotation, p.length, p.radius));
-            }
+            self.fill_capsules(&mut work.capsules);
             let engine = &self.engine;
             let velocity_at = |i: usize, x: Vec3| {
                 let st = engine.state(i);
@@ -830,11 +833,11 @@ impl Swimmer {
         phase: f32,
         out: &mut BodyRate,
     ) -> Option<(Vec3, Vec3, f32)> {
-        self.stage_with(work, y, t, phase, out, false)
+        self.stage_with(work, y, t, phase, out, None)
     }
 
-    /// As `stage`; with `record`, also each hinge's spring stiffness and damping
-    /// here into `work.jac` (what the linearly implicit steps take implicitly).
+    /// As `stage`; with `jac`, also each hinge's spring stiffness and damping here
+    /// into it, by link (what the linearly implicit steps take implicitly).
     fn stage_with(
         &mut self,
         work: &mut Work,
@@ -842,12 +845,12 @@ impl Swimmer {
         t: f32,
         phase: f32,
         out: &mut BodyRate,
-        record: bool,
+        mut jac: Option<&mut [(f32, f32)]>,
     ) -> Option<(Vec3, Vec3, f32)> {
         let fb = self.engine.featherstone_mut();
         fb.articulation_mut().restore(y);
         let forces = self.stage_forces(work, t, phase);
-        let jac = &mut work.jac;
+        let record = jac.is_some();
         let Swimmer {
             engine,
             motors,
@@ -898,7 +901,7 @@ impl Swimmer {
                     }
                 }
             }
-            if record {
+            if let Some(jac) = jac.as_deref_mut() {
                 jac[link] = (kq, kqd);
             }
             tau
@@ -1023,48 +1026,71 @@ impl Swimmer {
         before: &Momentum,
         first_known: bool,
     ) -> Option<(f32, Vec3, Vec3, Vec3)> {
+        let mut rw = work.ros.take().expect("the implicit steps have their work space");
+        let result = self.ros_stages(work, &mut rw, y0, at, before, first_known);
+        work.ros = Some(rw);
+        result
+    }
+
+    /// `ros_step` with its work space out of `work`.
+    fn ros_stages(
+        &mut self,
+        work: &mut Work,
+        rw: &mut RosWork,
+        y0: &BodyState,
+        at: StepAt,
+        before: &Momentum,
+        first_known: bool,
+    ) -> Option<(f32, Vec3, Vec3, Vec3)> {
         let StepAt { t, phase, h, tol } = at;
         let dur = self.cycle_duration();
         let links = y0.q.len();
-        if !(first_known && work.f0_valid) {
-            let mut f0 = std::mem::replace(&mut work.f0, BodyRate::zero(0));
-            let got = self.stage_with(work, y0, t, phase, &mut f0, true);
-            work.f0 = f0;
+        if !(first_known && rw.f0_valid) {
+            let got = self.stage_with(work, y0, t, phase, &mut rw.f0, Some(&mut rw.jac));
             let (f, tq, depth) = got?;
             work.forces[0] = (f, tq);
             work.stage_depth = work.stage_depth.max(depth);
             self.engine
                 .featherstone()
                 .articulation()
-                .capture_pose(&mut work.response);
-            work.f0_valid = true;
+                .capture_pose(&mut rw.response);
+            rw.f0_valid = true;
         }
-        let ros = &work.ros;
-        let (gamma, beta) = (ros.gamma, h * ros.gamma);
+        let (gamma, beta) = (rw.ros.gamma, h * rw.ros.gamma);
         for l in 1..links {
-            let (kq, kqd) = work.jac[l];
-            work.armature[l] = beta * kqd + beta * beta * kq;
+            let (kq, kqd) = rw.jac[l];
+            rw.armature[l] = beta * kqd + beta * beta * kq;
         }
         if !self
             .engine
             .featherstone()
             .articulation()
-            .factor(&mut work.response, &work.armature)
+            .factor(&mut rw.response, &rw.armature)
         {
             return None;
         }
-        let mut u = std::mem::take(&mut work.u);
-        let mut f = std::mem::replace(&mut work.f, BodyRate::zero(0));
-        let mut r = std::mem::replace(&mut work.r, BodyRate::zero(0));
+        let RosWork {
+            ros,
+            u,
+            f0,
+            f,
+            r,
+            jac,
+            armature,
+            tau,
+            qdd,
+            response,
+            ..
+        } = rw;
         let mut stage = std::mem::replace(&mut work.stages.stage, BodyState::placeholder());
         let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
         let mut com_v = Vec3::ZERO;
         let mut ok = true;
         for i in 0..4 {
-            let (c, a_u, cc) = (work.ros.c[i], work.ros.a[i], work.ros.cc[i]);
+            let (c, a_u, cc) = (ros.c[i], ros.a[i], ros.cc[i]);
             if i > 0 {
                 y0.combined(&u[..i], &a_u[..i], h, &mut stage);
-                match self.stage(work, &stage, t + c * h, phase + c * h / dur, &mut f) {
+                match self.stage(work, &stage, t + c * h, phase + c * h / dur, f) {
                     Some((fr, tq, depth)) => {
                         work.forces[i] = (fr, tq);
                         work.stage_depth = work.stage_depth.max(depth);
@@ -1074,17 +1100,17 @@ impl Swimmer {
                         break;
                     }
                 }
-                r.set_sum(&f, &u[..i], &cc[..i]);
+                r.set_sum(f, &u[..i], &cc[..i]);
             } else {
-                r.set_sum(&work.f0, &[], &[]);
+                r.set_sum(f0, &[], &[]);
             }
             for l in 1..links {
-                work.tau[l] = work.armature[l] * r.qdd[l] + beta * work.jac[l].0 * r.qd[l];
+                tau[l] = armature[l] * r.qdd[l] + beta * jac[l].0 * r.qd[l];
             }
             let fb = self.engine.featherstone();
             let Some(x0) = fb
                 .articulation()
-                .respond(&mut work.response, &work.tau, &mut work.qdd)
+                .respond(response, tau, qdd)
             else {
                 ok = false;
                 break;
@@ -1096,13 +1122,12 @@ impl Swimmer {
             ui.alpha = (r.alpha - x0.ang) * gamma;
             ui.accel = (r.accel - x0.lin) * gamma;
             for l in 1..links {
-                let v = (r.qdd[l] - work.qdd[l]) * gamma;
+                let v = (r.qdd[l] - qdd[l]) * gamma;
                 ui.qdd[l] = v;
                 ui.qd[l] = (r.qd[l] + h * v) * gamma;
             }
             // The centre of mass velocity at this stage, as the momentum laws have it:
             // the drag is explicit, so the k form's weights carry it.
-            let ros = &work.ros;
             let mut v = before.velocity;
             for j in 0..i {
                 v += work.forces[j].0 * (h * ros.a_k[i][j] / self.total_mass);
@@ -1112,15 +1137,11 @@ impl Swimmer {
             torque += work.forces[i].1 * ros.b_k[i];
         }
         let result = if ok {
-            let (m, m_hat) = (work.ros.m, work.ros.m_hat);
-            let err = self.finish_step(work, y0, &u, &m, &m_hat, h, tol);
+            let err = self.finish_step(work, y0, u, &ros.m, &ros.m_hat, h, tol);
             Some((err, force, torque, before.com + com_v * h))
         } else {
             None
         };
-        work.u = u;
-        work.f = f;
-        work.r = r;
         work.stages.stage = stage;
         result
     }
@@ -1306,8 +1327,8 @@ impl Swimmer {
                 done += h;
                 taken += 1;
                 self.physics_steps += 1;
-                if implicit {
-                    work.f0_valid = false;
+                if let Some(rw) = work.ros.as_deref_mut() {
+                    rw.f0_valid = false;
                     first_known = false;
                 } else {
                     let (k, rest) = work.stages.k.split_at_mut(last);
@@ -1320,7 +1341,10 @@ impl Swimmer {
                     return Err("the body's mass matrix cannot be inverted".into());
                 }
                 // The first stage, at y0, still holds if it was evaluated.
-                first_known = if implicit { work.f0_valid } else { step.is_some() };
+                first_known = match work.ros.as_deref() {
+                    Some(rw) => rw.f0_valid,
+                    None => step.is_some(),
+                };
                 let fb = self.engine.featherstone_mut();
                 fb.articulation_mut().restore(&y0);
             }
