@@ -266,6 +266,32 @@ struct StepAt {
     tol: f32,
 }
 
+/// The drag as a Runge-Kutta step's stages weigh it, for the momentum laws: the
+/// centre of mass velocity, force and torque, each summed with the solution's
+/// weights.
+#[derive(Default)]
+struct DragSums {
+    com_v: Vec3,
+    force: Vec3,
+    torque: Vec3,
+}
+
+impl DragSums {
+    /// Stage `i` of weight `b`, its row `a` of the stage table: the centre of mass
+    /// velocity there as the momentum laws have it (from `v0`, the drags of the
+    /// stages before it, `forces`, and the body's `mass`), and its drag.
+    #[allow(clippy::too_many_arguments)]
+    fn add(&mut self, forces: &[(Vec3, Vec3)], i: usize, a: &[f32], b: f32, h: f32, v0: Vec3, mass: f32) {
+        let mut v = v0;
+        for (j, &a) in a.iter().enumerate() {
+            v += forces[j].0 * (h * a / mass);
+        }
+        self.com_v += v * b;
+        self.force += forces[i].0 * b;
+        self.torque += forces[i].1 * b;
+    }
+}
+
 /// What the explicit integrators need, allocated once.
 struct Work {
     stages: Stages,
@@ -928,8 +954,7 @@ impl Swimmer {
         let dur = self.cycle_duration();
         let mut k = std::mem::take(&mut work.stages.k);
         let mut stage = std::mem::replace(&mut work.stages.stage, BodyState::placeholder());
-        let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
-        let mut com_v = Vec3::ZERO;
+        let mut sums = DragSums::default();
         let mut ok = true;
         for i in 0..tab.c.len() {
             if i == 0 {
@@ -956,18 +981,11 @@ impl Swimmer {
                     }
                 }
             }
-            // The centre of mass velocity at this stage, as the momentum laws have it.
-            let mut v = before.velocity;
-            for (j, &a) in tab.a[i].iter().enumerate() {
-                v += work.forces[j].0 * (h * a / self.total_mass);
-            }
-            com_v += v * tab.b[i];
-            force += work.forces[i].0 * tab.b[i];
-            torque += work.forces[i].1 * tab.b[i];
+            sums.add(&work.forces, i, tab.a[i], tab.b[i], h, before.velocity, self.total_mass);
         }
         let result = if ok {
             let err = self.finish_step(work, y0, &k, tab.b, tab.b_hat, h, tol);
-            Some((err, force, torque, before.com + com_v * h))
+            Some((err, sums.force, sums.torque, before.com + sums.com_v * h))
         } else {
             None
         };
@@ -1083,8 +1101,7 @@ impl Swimmer {
             ..
         } = rw;
         let mut stage = std::mem::replace(&mut work.stages.stage, BodyState::placeholder());
-        let (mut force, mut torque) = (Vec3::ZERO, Vec3::ZERO);
-        let mut com_v = Vec3::ZERO;
+        let mut sums = DragSums::default();
         let mut ok = true;
         for i in 0..4 {
             let (c, a_u, cc) = (ros.c[i], ros.a[i], ros.cc[i]);
@@ -1126,19 +1143,13 @@ impl Swimmer {
                 ui.qdd[l] = v;
                 ui.qd[l] = (r.qd[l] + h * v) * gamma;
             }
-            // The centre of mass velocity at this stage, as the momentum laws have it:
-            // the drag is explicit, so the k form's weights carry it.
-            let mut v = before.velocity;
-            for j in 0..i {
-                v += work.forces[j].0 * (h * ros.a_k[i][j] / self.total_mass);
-            }
-            com_v += v * ros.b_k[i];
-            force += work.forces[i].0 * ros.b_k[i];
-            torque += work.forces[i].1 * ros.b_k[i];
+            // The drag is explicit, so the k form's weights carry it.
+            let a_k = &ros.a_k[i][..i];
+            sums.add(&work.forces, i, a_k, ros.b_k[i], h, before.velocity, self.total_mass);
         }
         let result = if ok {
             let err = self.finish_step(work, y0, u, &ros.m, &ros.m_hat, h, tol);
-            Some((err, force, torque, before.com + com_v * h))
+            Some((err, sums.force, sums.torque, before.com + sums.com_v * h))
         } else {
             None
         };
